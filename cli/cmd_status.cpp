@@ -1,0 +1,18 @@
+#include <iostream>
+
+#include "cli/commands.hpp"
+
+namespace froth::cli {
+
+// Placeholder until its issue lands: says so honestly and fails.
+Command add_status_command(CLI::App& parent) {
+  Command command;
+  command.app = parent.add_subcommand("status", "(not implemented yet)");
+  command.run = [] {
+    std::cerr << "froth status: not implemented yet\n";
+    return 3;
+  };
+  return command;
+}
+
+}  // namespace froth::cli

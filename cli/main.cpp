@@ -1,0 +1,29 @@
+#include <iostream>
+#include <vector>
+
+#include "cli/commands.hpp"
+#include "engine/version.hpp"
+
+int main(int argc, char** argv) {
+  using namespace froth::cli;
+  CLI::App app{
+      "froth: FLD simulations of sheared bubble and rigid-sphere suspensions, and campaigns of them.\n"
+      "Run one case with `froth run`, a campaign with `froth sweep`, then read the results with\n"
+      "`froth status`, `froth table` and `froth query`. `froth <command> --help` explains each.",
+      "froth"};
+  app.set_version_flag("--version", froth::engine_version());
+  app.require_subcommand(1);
+  const std::vector<Command> commands = {
+      add_run_command(app),   add_sweep_command(app),  add_status_command(app),
+      add_table_command(app), add_query_command(app),  add_config_command(app),
+      add_analyze_command(app)};
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? exit_ok : exit_invalid_input;
+  }
+  for (const auto& command : commands)
+    if (command.app->parsed()) return command.run();
+  return exit_invalid_input;
+}

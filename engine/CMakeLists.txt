@@ -1,0 +1,8 @@
+# The engine: one simulation from a resolved case. Knows nothing of campaigns, SQLite or processes.
+file(GLOB_RECURSE engine_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(froth_engine STATIC ${engine_sources})
+add_dependencies(froth_engine froth_version_header)
+target_link_libraries(froth_engine PUBLIC froth_options Eigen3::Eigen nlohmann_json::nlohmann_json
+                      ${HDF5_C_LIBRARIES} Threads::Threads)
+target_include_directories(froth_engine SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS})
+target_compile_definitions(froth_engine PUBLIC ${HDF5_C_DEFINITIONS})

@@ -1,0 +1,137 @@
+#pragma once
+// The case: what one run of the engine computes. A user's case JSON is resolved (presets and defaults
+// filled in, physics.md 9 and 13), validated, hashed into its case_id, and read into `Case`.
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/core/vec.hpp"
+
+namespace froth {
+
+using Json = nlohmann::json;
+
+// Invalid input: names the JSON path (e.g. `model.lj.epsilon`) and what would be accepted.
+class CaseError : public std::runtime_error {
+ public:
+  CaseError(std::string path, const std::string& message)
+      : std::runtime_error(path + ": " + message), path_(std::move(path)) {}
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+enum class ParticleKind { bubble, sphere };
+
+struct LennardJonesParams {
+  double epsilon = 0;
+  double sigma = 0;
+  double cutoff = 0;  // centre distance
+};
+
+struct ElasticParams {
+  double E = 0;
+  double delta_max = 0;
+  std::string onset = "film";     // film | overlap
+  std::string sign = "repulsive"; // repulsive | published
+};
+
+struct RepulsionParams {
+  double strength = 0;
+  double kappa = 0;
+  double range = 0;  // surface gap below which it acts
+};
+
+struct ParticlesSpec {
+  ParticleKind kind = ParticleKind::bubble;
+  double radius = 0.5;
+  double phi = 0;
+  std::optional<int> count;
+  // Base box edge (cubic) and copies per side for the paper's construction, or the box of inline
+  // positions. Resolved cases always carry `box_lengths` of the final periodic box (empty: no box).
+  std::optional<double> box;
+  std::optional<int> replicate;
+  std::optional<std::string> from;  // configuration file path
+  std::optional<std::string> from_hash;
+  std::vector<Vec3> positions;      // inline positions
+  std::vector<double> box_lengths;  // resolved: 3 numbers, or empty for the open squeeze scene
+};
+
+struct ModelSpec {
+  std::string preset = "corrected";     // corrected | published
+  std::string lubrication = "full";     // spheres: full | lammps | published
+  std::string bubble_squeeze = "exact"; // bubbles: exact | published
+  std::string far_field = "bubble";     // rigid | bubble | none
+  double h_min = 0.005;
+  double h_cut = 0.25;                  // +inf: no outer cutoff (squeeze scene)
+  std::string gap_floor = "always";     // always | overlap
+  std::optional<LennardJonesParams> lj;
+  std::optional<ElasticParams> elastic;
+  std::optional<RepulsionParams> repulsion;
+};
+
+struct FlowSpec {
+  double shear_rate = 1.0;
+  double viscosity = 1.0;
+};
+
+struct RunSpec {
+  double dt = 0.001;
+  double strain = 1.0;
+  std::string integrator = "euler";  // euler | midpoint | inertial
+  int sample_every = 10;
+  double steady_from = 0.2;          // strain
+  double block_strain = 1.0;
+  double density = 1.0;              // inertial only
+  double max_overlap_distance = 0.5; // centre distance below which the case fails (<= 0: never)
+};
+
+struct SolverSpec {
+  double tolerance = 1e-6;
+  int max_iterations = 1000;
+};
+
+struct OutputSpec {
+  int trajectory_every = 0;  // 0: no trajectory frames
+  int checkpoint_every = 0;  // 0: only on signals
+};
+
+struct Case {
+  std::string scene = "shear";  // shear | squeeze | push
+  std::uint64_t seed = 1;
+  ParticlesSpec particles;
+  ModelSpec model;
+  FlowSpec flow;
+  RunSpec run;
+  SolverSpec solver;
+  OutputSpec output;
+  Json scene_params = Json::object();  // scene-specific, resolved by the scene's defaults
+  Json resolved;                        // the full resolved JSON this was read from
+  std::string case_id;
+
+  bool is_bubble() const { return particles.kind == ParticleKind::bubble; }
+};
+
+// Fills in presets and defaults (physics.md 9, 13) and validates everything; throws CaseError naming
+// the JSON path. Unknown keys are errors. The result is the canonical resolved case.
+Json resolve_case(const Json& user_case);
+
+// Hash of the canonical resolved case plus model_version (physics.md 13): 16 hex digits.
+std::string case_id(const Json& resolved_case);
+
+// Reads a resolved case into the typed form (resolve first; this does not validate).
+Case case_from_resolved(const Json& resolved_case);
+
+// resolve_case + case_id + case_from_resolved.
+Case load_case(const Json& user_case);
+
+// Canonical text of a JSON value: sorted keys, shortest round-trip numbers, no spaces.
+std::string canonical_json(const Json& value);
+
+}  // namespace froth

@@ -1,0 +1,29 @@
+#pragma once
+// Turns a pair's lubrication coefficients into its block of R_lub and its drive (physics.md 3-4):
+// the Hessian and minus the gradient at X' = 0 of the Rayleigh function D = 1/2 sum_k c_k |q_k|^2.
+#include <Eigen/Core>
+
+#include "engine/core/vec.hpp"
+#include "engine/interactions/lubrication.hpp"
+
+namespace froth {
+
+// Dof = 3 (bubbles: U') or 6 (spheres: U', W'). Unknowns ordered (X'_1, X'_2), each (U, W).
+template <int Dof>
+struct PairResistance {
+  Eigen::Matrix<double, 2 * Dof, 2 * Dof> matrix;  // symmetric positive semi-definite
+  Eigen::Matrix<double, 2 * Dof, 1> drive;         // generalised force on (1, 2) at X' = 0
+};
+
+// n: unit vector from 1 to 2; strain_rate: E_inf. The pair's generalised force at X' is
+// drive - matrix * X'.
+template <int Dof>
+PairResistance<Dof> pair_resistance(const LubricationCoefficients& c, const Vec3& n,
+                                    const Mat3& strain_rate);
+
+extern template PairResistance<3> pair_resistance<3>(const LubricationCoefficients&, const Vec3&,
+                                                     const Mat3&);
+extern template PairResistance<6> pair_resistance<6>(const LubricationCoefficients&, const Vec3&,
+                                                     const Mat3&);
+
+}  // namespace froth

@@ -1,0 +1,44 @@
+#pragma once
+// Periodic box with Lees-Edwards images for simple shear u = gdot y e_x (physics.md 2).
+#include <cmath>
+
+#include "engine/core/vec.hpp"
+
+namespace froth {
+
+class LeesEdwardsBox {
+ public:
+  // An unbounded box (no images): the squeeze scene.
+  static LeesEdwardsBox open();
+  LeesEdwardsBox(const Vec3& lengths, double shear_rate);
+
+  bool periodic() const { return periodic_; }
+  const Vec3& lengths() const { return lengths_; }
+  double volume() const { return lengths_.prod(); }
+  double shear_rate() const { return shear_rate_; }
+  // Accumulated strain gdot t since the start.
+  double strain() const { return strain_; }
+  // x shift of the image across +y, in [0, Lx): strain * Ly mod Lx.
+  double lees_edwards_offset() const { return offset_; }
+  // Equivalent triclinic xy tilt, flipped into [-Lx/2, Lx/2) (LAMMPS `flip yes`).
+  double tilt() const;
+
+  void advance(double dt);
+  void set_strain(double strain);
+
+  // Minimum-image vector of dx = x2 - x1 including the Lees-Edwards shift.
+  Vec3 minimum_image(Vec3 dx) const;
+  // Brings x back into [0, L) in every direction, counting boundary crossings in `image`. A crossing
+  // of y also shifts x by the current offset, which is added to `lees_edwards_shift`, so the unwrapped
+  // position is x + image * L + (lees_edwards_shift, 0, 0).
+  void wrap(Vec3& x, Eigen::Vector3i& image, double& lees_edwards_shift) const;
+
+ private:
+  Vec3 lengths_{0, 0, 0};
+  double shear_rate_ = 0;
+  double strain_ = 0;
+  double offset_ = 0;
+  bool periodic_ = true;
+};
+
+}  // namespace froth

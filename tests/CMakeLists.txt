@@ -1,0 +1,18 @@
+# One GoogleTest executable per folder of tests/ (test_<folder>), so each part builds on its own.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+file(GLOB test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${test_dirs})
+  if(IS_DIRECTORY ${dir})
+    get_filename_component(name ${dir} NAME)
+    file(GLOB sources CONFIGURE_DEPENDS ${dir}/*.cpp)
+    if(sources)
+      add_executable(test_${name} ${sources})
+      target_link_libraries(test_${name} PRIVATE froth_engine froth_db froth_sweep GTest::gtest_main)
+      target_compile_definitions(test_${name} PRIVATE
+        FROTH_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FROTH_BINARY="$<TARGET_FILE:froth>")
+      add_dependencies(test_${name} froth)
+      gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    endif()
+  endif()
+endforeach()

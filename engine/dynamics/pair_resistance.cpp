@@ -1,0 +1,79 @@
+// Closed form of the pair's Rayleigh function D = 1/2 sum_k c_k |B_k X' + d_k|^2 (physics.md 4) in
+// 3x3 blocks, with N = n n^T, P = I - N and S the cross-product matrix of n (S v = n x v). Facts
+// used: P S = S P = S, S^T S = P, and W x n = -S W.
+//   squeeze  B = [ n^T,  0,    -n^T,  0   ]   d = -2 l (n.E n)
+//   slide    B = [ P,   -l S,  -P,   -l S ]   d = -2 l P E n
+//   pump     B = [ 0,    P,     0,   -P   ]   d = 0
+//   twist    B = [ 0,    n^T,   0,   -n^T ]   d = 0
+// matrix = sum c_k B_k^T B_k, drive = -sum c_k B_k^T d_k.
+#include "engine/dynamics/pair_resistance.hpp"
+
+namespace froth {
+namespace {
+
+Mat3 cross_matrix(const Vec3& n) {
+  Mat3 s;
+  s << 0.0, -n.z(), n.y(),  //
+      n.z(), 0.0, -n.x(),   //
+      -n.y(), n.x(), 0.0;
+  return s;
+}
+
+}  // namespace
+
+template <int Dof>
+PairResistance<Dof> pair_resistance(const LubricationCoefficients& c, const Vec3& n,
+                                    const Mat3& strain_rate) {
+  static_assert(Dof == 3 || Dof == 6, "pair_resistance: Dof is 3 (bubbles) or 6 (spheres)");
+  PairResistance<Dof> out;
+  const double l = c.lever;
+  const Mat3 N = n * n.transpose();
+  const Vec3 En = strain_rate * n;
+  // Generalised force on particle 1 from the squeeze drive; particle 2 gets the opposite.
+  const Vec3 squeeze_drive = (2.0 * l * c.squeeze * n.dot(En)) * n;
+
+  if constexpr (Dof == 3) {
+    const Mat3 K = c.squeeze * N;
+    out.matrix << K, -K, -K, K;
+    out.drive << squeeze_drive, -squeeze_drive;
+  } else {
+    const Mat3 P = Mat3::Identity() - N;
+    const Mat3 S = cross_matrix(n);
+    const Mat3 UU = c.squeeze * N + c.slide * P;       // U1U1 = U2U2 = UU, U1U2 = -UU
+    const Mat3 UW = (-c.slide * l) * S;                // U1W1 = U1W2 = UW, U2W1 = U2W2 = -UW
+    const Mat3 WW_common = (c.slide * l * l) * P;      // slide acts on W1 + W2
+    const Mat3 WW_relative = c.pump * P + c.twist * N; // pump and twist act on W1 - W2
+    const Mat3 W11 = WW_common + WW_relative;
+    const Mat3 W12 = WW_common - WW_relative;
+    const Mat3 WU = UW.transpose();
+
+    auto& m = out.matrix;
+    m.template block<3, 3>(0, 0) = UU;
+    m.template block<3, 3>(0, 3) = UW;
+    m.template block<3, 3>(0, 6) = -UU;
+    m.template block<3, 3>(0, 9) = UW;
+    m.template block<3, 3>(3, 0) = WU;
+    m.template block<3, 3>(3, 3) = W11;
+    m.template block<3, 3>(3, 6) = -WU;
+    m.template block<3, 3>(3, 9) = W12;
+    m.template block<3, 3>(6, 0) = -UU;
+    m.template block<3, 3>(6, 3) = -UW;
+    m.template block<3, 3>(6, 6) = UU;
+    m.template block<3, 3>(6, 9) = -UW;
+    m.template block<3, 3>(9, 0) = WU;
+    m.template block<3, 3>(9, 3) = W12;
+    m.template block<3, 3>(9, 6) = -WU;
+    m.template block<3, 3>(9, 9) = W11;
+
+    // Slide drive: force 2 l c_sh P E n on 1, and on each sphere the torque l n x (that force).
+    const Vec3 slide_drive = (2.0 * l * c.slide) * (En - n * n.dot(En));
+    const Vec3 torque_drive = l * n.cross(slide_drive);
+    out.drive << squeeze_drive + slide_drive, torque_drive, -squeeze_drive - slide_drive, torque_drive;
+  }
+  return out;
+}
+
+template PairResistance<3> pair_resistance<3>(const LubricationCoefficients&, const Vec3&, const Mat3&);
+template PairResistance<6> pair_resistance<6>(const LubricationCoefficients&, const Vec3&, const Mat3&);
+
+}  // namespace froth

@@ -1,0 +1,45 @@
+// Sphere `published` (physics.md 4 and 9): the paper's modified LAMMPS code. Its slide coefficient
+// carries (r/2)^2 with r in length units (right for the angular form of Eq. 3.1) but is applied per
+// velocity at the contact point l = a: dimensionally inconsistent, kept to reproduce the paper.
+#include <cmath>
+#include <memory>
+
+#include "engine/case/case.hpp"
+#include "engine/interactions/lubrication.hpp"
+
+namespace froth {
+namespace {
+
+class SpherePublished final : public LubricationModel {
+ public:
+  SpherePublished(double radius, double viscosity)
+      : radius_(radius),
+        inv_radius_(1.0 / radius),
+        squeeze_scale_(6.0 * pi * viscosity * radius),
+        slide_scale_(pi * viscosity * radius),
+        pump_scale_(8.0 * pi * viscosity * radius * radius * radius) {}
+
+  LubricationCoefficients coefficients(double r, double gap) const override {
+    const double xi = gap * inv_radius_;
+    const double L = -std::log(xi);
+    const double half_r = 0.5 * r;
+    return {.squeeze = squeeze_scale_ * (0.25 / xi + (9.0 / 40.0) * L + (3.0 / 112.0) * xi * L),
+            .slide = slide_scale_ * L * half_r * half_r,
+            .pump = pump_scale_ * ((3.0 / 160.0) * L + (63.0 / 4000.0) * xi * L),
+            .twist = 0.0,
+            .lever = radius_};
+  }
+  bool couples_rotation() const override { return true; }
+  std::string name() const override { return "published"; }
+
+ private:
+  double radius_, inv_radius_, squeeze_scale_, slide_scale_, pump_scale_;
+};
+
+}  // namespace
+
+std::unique_ptr<LubricationModel> make_sphere_published(const Case& c) {
+  return std::make_unique<SpherePublished>(c.particles.radius, c.flow.viscosity);
+}
+
+}  // namespace froth

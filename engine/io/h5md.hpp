@@ -1,0 +1,99 @@
+#pragma once
+// Trajectory files in H5MD 1.1 (https://nongnu.org/h5md/), readable by h5py without options and by
+// MDAnalysis' H5MD reader.
+//
+// Layout (every time-dependent element is a group with `step` int64 [frames], `time` float64
+// [frames] and `value` [frames, ...], chunked, extensible in frames, shuffle + deflate):
+//   /h5md                          version = [1, 1]
+//     author                       name
+//     creator                      name = "froth", version = engine version
+//     modules/units                version = [1, 0]; unit strings are in the case's own units
+//   /particles/all
+//     position                     float32 [frames, N, 3], unit "length", wrapped into the box
+//     velocity                     float32 [frames, N, 3], unit "length time-1" (if given)
+//     image                        int32 [frames, N, 3] (boundary crossings, no unit)
+//     lees_edwards_shift           float64 [frames, N], unit "length"
+//     species                      int32 [N], fixed
+//     radius                       float64 [N], unit "length", fixed
+//     box                          dimension = 3, boundary = ["periodic" x 3] (or "none" x 3)
+//       edges                      float64 [frames, 3, 3], rows are edge vectors:
+//                                  [[Lx, 0, 0], [tilt, Ly, 0], [0, 0, Lz]]
+//   /observables
+//     strain, eta_r                float64 [frames], unit "1"
+//     lees_edwards_offset          float64 [frames], unit "length"
+//     stress                       float64 [frames, 3, 3], unit "force length-2", [i][j] = Sigma_ij
+//     eta_r_parts/<name>           float64 [frames], unit "1"
+//     particle_stress              float32 [frames, N, 3, 3], unit "force length-2" (optional)
+//     <scalar observable>          float64 [frames], unit "1" (e.g. q6_mean)
+//     <particle observable>        float32 [frames, N], unit "1" (e.g. q6)
+//
+// Unwrapping: with L = (Lx, Ly, Lz) the diagonal of box/edges,
+//   unwrapped = position + image * L + (lees_edwards_shift, 0, 0)
+// (element-wise product): a crossing of y also shifts x by the Lees-Edwards offset of that moment,
+// which lees_edwards_shift accumulates (LeesEdwardsBox::wrap). The tilt in edges is the offset
+// flipped into [-Lx/2, Lx/2); it describes the image lattice, not the unwrapping.
+//
+// The set of elements is fixed by the first frame written to a file; later frames must provide the
+// same velocities/images/shift/particle_stress/observable names, or write_frame throws.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/core/vec.hpp"
+
+namespace froth {
+
+struct TrajectoryFrame {
+  std::int64_t step = 0;
+  double time = 0;
+  double strain = 0;
+  double lees_edwards_offset = 0;
+  Vec3 box_lengths{0, 0, 0};
+  double tilt = 0;
+  const Positions* positions = nullptr;  // required
+  const Positions* velocities = nullptr;
+  const std::vector<Eigen::Vector3i>* images = nullptr;
+  const std::vector<double>* lees_edwards_shift = nullptr;
+  Mat3 stress = Mat3::Zero();  // particle stress Sigma_p (physics.md 7)
+  double eta_r = 1;
+  std::vector<std::pair<std::string, double>> eta_r_parts;
+  const std::vector<Mat3>* particle_stress = nullptr;
+  // Extension point: extra per-frame scalars (q6_mean...) and per-particle scalars (q6, g_eta...).
+  std::vector<std::pair<std::string, double>> scalar_observables;
+  std::vector<std::pair<std::string, const std::vector<double>*>> particle_observables;
+};
+
+struct H5mdOptions {
+  bool periodic = true;       // false for the squeeze scene's open box: boundary "none"
+  int deflate_level = 1;      // fast; shuffle does most of the work on float32
+  std::string author = "froth";
+};
+
+class H5mdWriter {
+ public:
+  // Creates `path` (replacing it) or, with `append`, reopens it to continue after a restart (creating
+  // it if missing). Appending checks the particle count; frames whose step is >= the first new
+  // frame's step (written after the checkpoint the run resumed from) are dropped before it is written.
+  H5mdWriter(const std::string& path, std::size_t particle_count, const std::vector<double>& radius,
+             const std::vector<int>& species, const std::string& creator_version, bool append,
+             const H5mdOptions& options = {});
+  H5mdWriter(const H5mdWriter&) = delete;
+  H5mdWriter& operator=(const H5mdWriter&) = delete;
+  H5mdWriter(H5mdWriter&&) noexcept;
+  H5mdWriter& operator=(H5mdWriter&&) noexcept;
+  ~H5mdWriter();
+
+  void write_frame(const TrajectoryFrame& frame);
+  // Pushes everything written so far to the file, so a crash keeps the frames written before it.
+  void flush();
+  // Frames currently in the file.
+  std::size_t frame_count() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace froth

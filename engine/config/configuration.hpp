@@ -1,0 +1,81 @@
+#pragma once
+// Initial configurations of monodisperse spheres without overlaps (paper section 4.1, physics.md 6).
+//
+// Method. Everything is built in reduced units (d = 1) and scaled by d = 2a at the end, so a
+// configuration for radius a is exactly s times the one for a / s (the "scaled answer" tests).
+//  1. Random placement of N centres in the (base) box.
+//  2. Overlaps removed by FIRE minimisation of the soft potential E = A (1 + cos(pi r / r_c)),
+//     r < r_c = 1.01 d, until the minimum centre distance is >= d. (The paper ramps A up during a
+//     minimisation; for FIRE, whose step adapts, scaling A is the same as rescaling time, so A is
+//     held at 1 and the ramp would change nothing but the iteration count.)
+//  3. Paper construction only (`box` + `replicate` > 1): the base box is copied replicate^3 times,
+//     then hard-sphere Monte Carlo moves (never creating an overlap) decorrelate the copies, until
+//     the mean displacement reaches `target_displacement_diameters` or `max_sweeps` is used up.
+// Deterministic for a seed: std::mt19937_64 with a hand-written uniform deviate (53 top bits), a
+// serial update order, and no thread-count dependence.
+#include <cstdint>
+#include <string>
+
+#include "engine/core/vec.hpp"
+
+namespace froth {
+
+// Random configurations are refused above this volume fraction: random close packing (~0.64) is
+// the end, and the soft minimiser slows down sharply as it is approached.
+inline constexpr double max_random_phi = 0.60;
+
+struct ConfigurationRequest {
+  double radius = 0.5;
+  double phi = 0;
+  // Either `count` > 0 (a cubic box of volume count * v / phi) ...
+  int count = 0;
+  // ... or a base cubic box of edge `box` (in diameters d, as in the paper's 10 x 10 x 10 with d = 1)
+  // holding round(phi * box^3 / v) spheres, copied `replicate` times per side.
+  double box = 0;
+  int replicate = 1;
+  std::uint64_t seed = 1;
+  // Monte Carlo randomisation after replication: stops at this mean displacement (in d) or after
+  // max_sweeps sweeps, whichever comes first. Ignored without replication.
+  double target_displacement_diameters = 1.0;
+  int max_sweeps = 2000;
+  // Iteration cap of the soft-potential minimiser (an error when reached).
+  int max_minimiser_iterations = 200000;
+};
+
+struct InitialConfiguration {
+  Positions positions;          // wrapped into [0, L)
+  Vec3 box_lengths = Vec3::Zero();
+  double radius = 0;
+  double phi = 0;               // achieved: N v / V (the base box count is rounded)
+  std::uint64_t seed = 0;
+  int base_count = 0;           // spheres in the base box (= N without replication)
+  int replicate = 1;
+  double min_centre_distance = 0;          // length units; >= 2a
+  double mean_displacement_diameters = 0;  // Monte Carlo randomisation, 0 without it
+  int randomise_sweeps = 0;
+  double acceptance = 0;        // of the Monte Carlo moves
+  int minimiser_iterations = 0;
+  double mean_q6 = 0;           // NaN when the box is too small to measure it (edge <= 3 d)
+  double crystalline_fraction = 0;  // likewise
+  double setup_seconds = 0;     // wall time of the build; not stored in files (they stay reproducible)
+};
+
+// Throws std::invalid_argument for bad requests (naming the offending value and the limit) and
+// std::runtime_error when the minimiser hits its iteration cap.
+InitialConfiguration build_configuration(const ConfigurationRequest& request);
+
+// HDF5 file: dataset `positions` (N x 3 double), also linked as H5MD's `particles/all/position` next
+// to `particles/all/box/edges` (3), and root attributes `format` ("froth-configuration"),
+// `format_version`, `box_lengths` (3), `radius`, `phi`, `seed`, `base_count`, `replicate`,
+// `min_centre_distance`, `mean_displacement_diameters`, `randomise_sweeps`, `acceptance`,
+// `minimiser_iterations`, `mean_q6`, `crystalline_fraction`. Written to a temporary name in the same
+// folder and renamed, so readers never see half a file; no timestamps, so equal configurations give
+// equal bytes. Throws std::runtime_error on I/O failure.
+void write_initial_configuration(const std::string& path, const InitialConfiguration& configuration);
+InitialConfiguration read_initial_configuration(const std::string& path);
+
+// A file-name-safe key naming everything that determines the result (and the builder version),
+// e.g. "config-v1-a0.5-phi0.5-box10-rep4-seed1-disp1-sweeps2000".
+std::string configuration_cache_key(const ConfigurationRequest& request);
+
+}  // namespace froth

@@ -1,6 +1,7 @@
 #pragma once
 // Small geometric vocabulary shared by the whole engine.
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross products
 #include <cstddef>
 #include <vector>
 

@@ -1,0 +1,99 @@
+#include "engine/dynamics/conjugate_gradient.hpp"
+
+#include <cmath>
+
+namespace froth {
+
+double deterministic_dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  constexpr Eigen::Index chunk = 4096;
+  const Eigen::Index n = a.size();
+  const Eigen::Index chunks = (n + chunk - 1) / chunk;
+  std::vector<double> partial(chunks, 0.0);
+#pragma omp parallel for schedule(static) if (chunks > 4)
+  for (Eigen::Index c = 0; c < chunks; ++c) {
+    const Eigen::Index begin = c * chunk;
+    const Eigen::Index length = std::min(chunk, n - begin);
+    partial[c] = a.segment(begin, length).dot(b.segment(begin, length));
+  }
+  double sum = 0;
+  for (double p : partial) sum += p;
+  return sum;
+}
+
+template <int Dof>
+void ConjugateGradient<Dof>::prepare(const BlockSparseMatrix<Dof>& matrix) {
+  const int n = matrix.block_rows();
+  inverse_diagonal_.resize(n);
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    const auto& block = matrix.diagonal(i);
+    // A zero block (a particle with no resistance at all) cannot be inverted: leave the identity so
+    // the solver, not the preconditioner, reports the singular system.
+    if (block.isZero(0.0))
+      inverse_diagonal_[i].setIdentity();
+    else
+      inverse_diagonal_[i] = block.llt().solve(Eigen::Matrix<double, Dof, Dof>::Identity());
+  }
+}
+
+template <int Dof>
+void ConjugateGradient<Dof>::precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z) const {
+  z.resize(r.size());
+  const int n = static_cast<int>(inverse_diagonal_.size());
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) z.template segment<Dof>(Dof * i) = inverse_diagonal_[i] * r.template segment<Dof>(Dof * i);
+}
+
+template <int Dof>
+SolveReport ConjugateGradient<Dof>::solve(const BlockSparseMatrix<Dof>& matrix, const Eigen::VectorXd& b,
+                                          Eigen::VectorXd& x, double tolerance, int max_iterations) {
+  SolveReport report;
+  if (x.size() != b.size()) x = Eigen::VectorXd::Zero(b.size());
+  const double b_norm = std::sqrt(deterministic_dot(b, b));
+  if (!std::isfinite(b_norm)) {
+    report.finite = false;
+    return report;
+  }
+  if (b_norm == 0) {
+    x.setZero();
+    report.converged = true;
+    return report;
+  }
+  // The recursive residual drifts from the true one: restart from the current x until the true
+  // residual meets the tolerance (rarely more than once).
+  for (int restart = 0; restart < 4; ++restart) {
+    matrix.multiply(x, q_);
+    r_ = b - q_;
+    double r_norm = std::sqrt(deterministic_dot(r_, r_));
+    report.relative_residual = r_norm / b_norm;
+    if (!std::isfinite(r_norm)) break;
+    if (report.relative_residual <= tolerance || report.iterations >= max_iterations) break;
+    precondition(r_, z_);
+    p_ = z_;
+    double rz = deterministic_dot(r_, z_);
+    while (r_norm / b_norm > tolerance && report.iterations < max_iterations) {
+      matrix.multiply(p_, q_);
+      const double pq = deterministic_dot(p_, q_);
+      if (!std::isfinite(pq) || pq <= 0) break;
+      const double alpha = rz / pq;
+      x += alpha * p_;
+      r_ -= alpha * q_;
+      r_norm = std::sqrt(deterministic_dot(r_, r_));
+      precondition(r_, z_);
+      const double rz_next = deterministic_dot(r_, z_);
+      p_ = z_ + (rz_next / rz) * p_;
+      rz = rz_next;
+      ++report.iterations;
+    }
+  }
+  matrix.multiply(x, q_);
+  report.relative_residual = std::sqrt(deterministic_dot(b - q_, b - q_)) / b_norm;
+  report.finite = std::isfinite(report.relative_residual) && x.allFinite();
+  report.converged = report.finite && report.relative_residual <= tolerance;
+  return report;
+}
+
+template class ConjugateGradient<3>;
+template class ConjugateGradient<6>;
+
+}  // namespace froth

@@ -1,0 +1,40 @@
+#pragma once
+// Block-Jacobi preconditioned conjugate gradients for the symmetric positive definite FLD system.
+// Dot products are summed over fixed chunks in a fixed order, so results do not depend on the
+// thread count.
+#include <Eigen/Core>
+#include <vector>
+
+#include "engine/dynamics/block_matrix.hpp"
+
+namespace froth {
+
+struct SolveReport {
+  int iterations = 0;
+  double relative_residual = 0;
+  bool converged = false;
+  bool finite = true;
+};
+
+template <int Dof>
+class ConjugateGradient {
+ public:
+  // Factorises the diagonal blocks for the preconditioner; call after each assembly.
+  void prepare(const BlockSparseMatrix<Dof>& matrix);
+  // Solves A x = b starting from x (the warm start). |A x - b| / |b| <= tolerance on return if converged.
+  SolveReport solve(const BlockSparseMatrix<Dof>& matrix, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+                    double tolerance, int max_iterations);
+
+ private:
+  void precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z) const;
+  std::vector<Eigen::Matrix<double, Dof, Dof>> inverse_diagonal_;
+  Eigen::VectorXd r_, z_, p_, q_;
+};
+
+// Deterministic parallel dot product (fixed chunking, fixed summation order).
+double deterministic_dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
+
+extern template class ConjugateGradient<3>;
+extern template class ConjugateGradient<6>;
+
+}  // namespace froth

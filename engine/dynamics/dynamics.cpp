@@ -1,0 +1,476 @@
+#include "engine/dynamics/dynamics.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "engine/dynamics/block_matrix.hpp"
+#include "engine/dynamics/pair_resistance.hpp"
+#include "engine/geometry/neighbours.hpp"
+#include "engine/interactions/direct_force.hpp"
+#include "engine/interactions/far_field.hpp"
+#include "engine/interactions/lubrication.hpp"
+
+namespace froth {
+
+Mat3 StressParts::total() const {
+  Mat3 sum = stresslet + lubrication;
+  for (const auto& [name, part] : direct) sum += part;
+  return sum;
+}
+
+class Dynamics::Impl {
+ public:
+  virtual ~Impl() = default;
+  virtual void set_external_forces(std::vector<Vec3> forces) = 0;
+  virtual SolveReport step() = 0;
+  virtual const Positions& positions() const = 0;
+  virtual const Positions& velocities() const = 0;
+  virtual const Positions& spins() const = 0;
+  virtual const LeesEdwardsBox& box() const = 0;
+  virtual std::int64_t step_count() const = 0;
+  virtual double time() const = 0;
+  virtual const StressParts& stress() const = 0;
+  virtual const PairStatistics& pair_statistics() const = 0;
+  virtual const std::vector<Eigen::Vector3i>& images() const = 0;
+  virtual const std::vector<double>& lees_edwards_shift() const = 0;
+  virtual std::int64_t neighbour_rebuilds() const = 0;
+  virtual Json active_terms() const = 0;
+  virtual std::vector<Mat3> particle_stress() const = 0;
+  virtual DynamicsState state() const = 0;
+  virtual void restore(const DynamicsState& state) = 0;
+};
+
+namespace {
+
+using Vector = Eigen::VectorXd;
+
+std::string format_number(double value, int precision = 4) {
+  std::ostringstream out;
+  out.precision(precision);
+  out << value;
+  return out.str();
+}
+
+// A pair inside the lubrication cutoff, with what the stress needs after the solve.
+template <int Dof>
+struct LubricatedPair {
+  int i, j;
+  Vec3 r;  // x_j - x_i (minimum image)
+  Eigen::Matrix<double, Dof, Dof> self_1, self_2;  // diagonal blocks for 1 and 2
+  Eigen::Matrix<double, 2 * Dof, 1> drive;
+
+  static LubricatedPair at(int i, int j, const Vec3& r) {
+    return {i, j, r, Eigen::Matrix<double, Dof, Dof>::Zero(), Eigen::Matrix<double, Dof, Dof>::Zero(),
+            Eigen::Matrix<double, 2 * Dof, 1>::Zero()};
+  }
+};
+
+template <int Dof>
+class DynamicsImpl final : public Dynamics::Impl {
+ public:
+  DynamicsImpl(const Case& c, const LeesEdwardsBox& box, Positions positions)
+      : case_(c),
+        box_(box),
+        radius_(c.particles.radius),
+        viscosity_(c.flow.viscosity),
+        lubrication_(make_lubrication_model(c)),
+        direct_(make_direct_forces(c)),
+        far_field_(far_field_coefficients(c.model.far_field, radius_, viscosity_, c.particles.phi)),
+        neighbours_(interaction_range(), 0.3 * c.particles.radius) {
+    state_.positions = std::move(positions);
+    const std::size_t n = state_.positions.size();
+    state_.velocities.assign(n, Vec3::Zero());
+    state_.spins.assign(n, Vec3::Zero());
+    state_.images.assign(n, Eigen::Vector3i::Zero());
+    state_.lees_edwards_shift.assign(n, 0.0);
+    state_.strain = box_.strain();
+    displacement_since_build_.assign(n, Vec3::Zero());
+    for (std::size_t i = 0; i < n; ++i) box_.wrap(state_.positions[i], state_.images[i], state_.lees_edwards_shift[i]);
+    strain_rate_ = Mat3::Zero();
+    strain_rate_(0, 1) = strain_rate_(1, 0) = 0.5 * box_.shear_rate();
+  }
+
+  void set_external_forces(std::vector<Vec3> forces) override { external_ = std::move(forces); }
+
+  SolveReport step() override {
+    const double dt = case_.run.dt;
+    const std::string& integrator = case_.run.integrator;
+    SolveReport report;
+    if (integrator == "inertial") {
+      report = step_inertial(dt);
+    } else {
+      report = evaluate(state_.positions, box_, /*measure=*/true);
+      Positions velocity = total_velocities(state_.positions, box_);
+      if (integrator == "midpoint") {
+        LeesEdwardsBox half_box = box_;
+        half_box.advance(0.5 * dt);
+        Positions half = state_.positions;
+        for (std::size_t i = 0; i < half.size(); ++i) half[i] += 0.5 * dt * velocity[i];
+        Positions half_wrapped = half;
+        wrap_copy(half_wrapped, half_box);
+        Vector start_solution = solution_;
+        evaluate(half_wrapped, half_box, /*measure=*/false);
+        velocity = total_velocities(half, half_box);
+        // The start-of-step disturbance velocities stay the reported ones (and the warm start of the
+        // next step's first solve).
+        solution_.swap(start_solution);
+        unpack(solution_);
+      }
+      advance_positions(velocity, dt);
+    }
+    ++state_.step;
+    state_.time += dt;
+    return report;
+  }
+
+  const Positions& positions() const override { return state_.positions; }
+  const Positions& velocities() const override { return state_.velocities; }
+  const Positions& spins() const override { return state_.spins; }
+  const LeesEdwardsBox& box() const override { return box_; }
+  std::int64_t step_count() const override { return state_.step; }
+  double time() const override { return state_.time; }
+  const StressParts& stress() const override { return stress_; }
+  const PairStatistics& pair_statistics() const override { return statistics_; }
+  const std::vector<Eigen::Vector3i>& images() const override { return state_.images; }
+  const std::vector<double>& lees_edwards_shift() const override { return state_.lees_edwards_shift; }
+  std::int64_t neighbour_rebuilds() const override { return neighbours_.rebuild_count(); }
+
+  Json active_terms() const override {
+    Json terms = Json::object();
+    terms["lubrication"] = lubrication_ ? Json(lubrication_->name()) : Json(nullptr);
+    terms["far_field"] = case_.model.far_field;
+    terms["unknowns_per_particle"] = Dof;
+    for (const auto& law : direct_) terms[law->name()] = true;
+    for (const char* name : {"lj", "elastic", "repulsion"})
+      if (!terms.contains(name)) terms[name] = false;
+    terms["integrator"] = case_.run.integrator;
+    return terms;
+  }
+
+  std::vector<Mat3> particle_stress() const override {
+    const std::size_t n = state_.positions.size();
+    const double particle_volume = sphere_volume(radius_);
+    std::vector<Mat3> sigma(n, far_field_.stresslet * strain_rate_);
+    for (const auto& contribution : pair_virials_) {
+      sigma[contribution.i] += 0.5 * contribution.virial;
+      sigma[contribution.j] += 0.5 * contribution.virial;
+    }
+    for (Mat3& s : sigma) s /= particle_volume;
+    return sigma;
+  }
+
+  DynamicsState state() const override {
+    DynamicsState s = state_;
+    s.strain = box_.strain();
+    s.warm_start = solution_;
+    return s;
+  }
+
+  void restore(const DynamicsState& s) override {
+    state_ = s;
+    box_.set_strain(s.strain);
+    solution_ = s.warm_start;
+    displacement_since_build_.assign(state_.positions.size(), Vec3::Zero());
+    neighbours_.rebuild(state_.positions, box_);
+  }
+
+ private:
+  struct PairVirial {
+    int i, j;
+    Mat3 virial;  // r (x) f_12
+  };
+
+  double interaction_range() const {
+    double range = lubrication_ ? 2 * radius_ + case_.model.h_cut : 0.0;  // +inf without a cutoff
+    for (const auto& law : direct_) range = std::max(range, law->cutoff());
+    // The overlap rule needs the closest pairs even when nothing else acts.
+    return std::max(range, 2 * radius_);
+  }
+
+  static void wrap_copy(Positions& x, const LeesEdwardsBox& box) {
+    Eigen::Vector3i image;
+    double shift = 0;
+    for (Vec3& p : x) box.wrap(p, image, shift);
+  }
+
+  Positions total_velocities(const Positions& x, const LeesEdwardsBox& box) const {
+    Positions v(x.size());
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const Vec3 disturbance = solution_.template segment<3>(Dof * i);
+      v[i] = disturbance + Vec3(box.shear_rate() * x[i].y(), 0, 0);
+    }
+    return v;
+  }
+
+  void advance_positions(const Positions& velocity, double dt) {
+    for (std::size_t i = 0; i < velocity.size(); ++i) {
+      // Motion relative to the imposed flow, for the Verlet-skin criterion.
+      const Vec3 affine(box_.shear_rate() * state_.positions[i].y(), 0, 0);
+      displacement_since_build_[i] += (velocity[i] - affine) * dt;
+      state_.positions[i] += velocity[i] * dt;
+    }
+    box_.advance(dt);
+    for (std::size_t i = 0; i < state_.positions.size(); ++i)
+      box_.wrap(state_.positions[i], state_.images[i], state_.lees_edwards_shift[i]);
+  }
+
+  // Assembles and solves at positions x in box; with `measure`, records stress and pair statistics.
+  SolveReport evaluate(const Positions& x, const LeesEdwardsBox& box, bool measure) {
+    if (neighbours_.update(x, box, displacement_since_build_))
+      for (Vec3& d : displacement_since_build_) d.setZero();
+    Vector rhs = Vector::Zero(Dof * x.size());
+    assemble(x, box, rhs, measure);
+    solver_.prepare(matrix_);
+    if (solution_.size() != rhs.size()) solution_ = Vector::Zero(rhs.size());
+    const SolveReport report =
+        solver_.solve(matrix_, rhs, solution_, case_.solver.tolerance, case_.solver.max_iterations);
+    check_solve(report, box);
+    unpack(solution_);
+    if (measure) measure_lubrication_stress(box);
+    return report;
+  }
+
+  void check_solve(const SolveReport& report, const LeesEdwardsBox& box) const {
+    const std::string where = " at step " + std::to_string(state_.step) + ", strain " + format_number(box.strain());
+    if (!report.finite) throw SimulationFailure("non-finite values in the hydrodynamic system" + where);
+    if (!report.converged)
+      throw SimulationFailure("solver did not converge in " + std::to_string(report.iterations) + " iterations" +
+                              where + ", residual " + format_number(report.relative_residual, 3));
+  }
+
+  void unpack(const Vector& solution) {
+    for (std::size_t i = 0; i < state_.velocities.size(); ++i) {
+      state_.velocities[i] = solution.template segment<3>(Dof * i);
+      if constexpr (Dof == 6) state_.spins[i] = solution.template segment<3>(Dof * i + 3);
+    }
+  }
+
+  void assemble(const Positions& x, const LeesEdwardsBox& box, Vector& rhs, bool measure) {
+    const auto& pairs = neighbours_.pairs();
+    const double two_a = 2 * radius_;
+    lubricated_.clear();
+    if (measure) {
+      statistics_ = PairStatistics{};
+      pair_virials_.clear();
+      stress_ = StressParts{};
+      for (const auto& law : direct_) stress_.direct[law->name()] = Mat3::Zero();
+    }
+    for (const PairIndex& p : pairs) {
+      const Vec3 r = box.minimum_image(x[p.j] - x[p.i]);
+      const double distance = r.norm();
+      if (measure) record_statistics(p, distance);
+      apply_direct_forces(p, r, distance, rhs, measure);
+      if (lubrication_ && distance - two_a <= case_.model.h_cut)
+        lubricated_.push_back(LubricatedPair<Dof>::at(p.i, p.j, r));
+    }
+    fill_lubrication_blocks();
+    add_far_field_and_external(rhs);
+    for (const auto& pair : lubricated_) {
+      rhs.template segment<Dof>(Dof * pair.i) += pair.drive.template head<Dof>();
+      rhs.template segment<Dof>(Dof * pair.j) += pair.drive.template tail<Dof>();
+    }
+    if (measure)
+      stress_.stresslet = far_field_.stresslet * strain_rate_ * static_cast<double>(x.size()) / box_volume(box);
+  }
+
+  double box_volume(const LeesEdwardsBox& box) const {
+    return box.periodic() ? box.volume() : 1.0;  // open scenes report no bulk stress
+  }
+
+  void record_statistics(const PairIndex& p, double distance) {
+    if (distance < statistics_.min_centre_distance) {
+      statistics_.min_centre_distance = distance;
+      statistics_.closest_i = p.i;
+      statistics_.closest_j = p.j;
+    }
+    if (distance < 2 * radius_) {
+      ++statistics_.overlapping_pairs;
+      statistics_.deepest_overlap = std::max(statistics_.deepest_overlap, 2 * radius_ - distance);
+    }
+  }
+
+  void apply_direct_forces(const PairIndex& p, const Vec3& r, double distance, Vector& rhs, bool measure) {
+    if (direct_.empty()) return;
+    const Vec3 n = r / distance;
+    for (const auto& law : direct_) {
+      if (distance >= law->cutoff()) continue;
+      const double magnitude = law->normal_force(distance);
+      const Vec3 force_on_1 = -magnitude * n;
+      rhs.template segment<3>(Dof * p.i) += force_on_1;
+      rhs.template segment<3>(Dof * p.j) -= force_on_1;
+      if (measure) {
+        const Mat3 virial = r * force_on_1.transpose();
+        stress_.direct[law->name()] += virial;
+        pair_virials_.push_back({p.i, p.j, virial});
+        if (law->at_cap(distance)) ++statistics_.pairs_at_cap;
+      }
+    }
+  }
+
+  void fill_lubrication_blocks() {
+    matrix_.set_pattern(static_cast<int>(state_.positions.size()), lubricated_);
+    const double h_min = case_.model.h_min;
+    const std::string& floor = case_.model.gap_floor;
+    const int count = static_cast<int>(lubricated_.size());
+#pragma omp parallel for schedule(static)
+    for (int k = 0; k < count; ++k) {
+      auto& pair = lubricated_[k];
+      const double distance = pair.r.norm();
+      const LubricationCoefficients c =
+          lubrication_->coefficients(distance, floored_gap(distance, radius_, h_min, floor));
+      const PairResistance<Dof> block = pair_resistance<Dof>(c, pair.r / distance, strain_rate_);
+      pair.self_1 = block.matrix.template topLeftCorner<Dof, Dof>();
+      pair.self_2 = block.matrix.template bottomRightCorner<Dof, Dof>();
+      matrix_.upper(k) = block.matrix.template topRightCorner<Dof, Dof>();
+      matrix_.lower(k) = block.matrix.template bottomLeftCorner<Dof, Dof>();
+      pair.drive = block.drive;
+    }
+    for (const auto& pair : lubricated_) {
+      matrix_.diagonal(pair.i) += pair.self_1;
+      matrix_.diagonal(pair.j) += pair.self_2;
+    }
+  }
+
+  void add_far_field_and_external(Vector& rhs) {
+    const int n = static_cast<int>(state_.positions.size());
+    for (int i = 0; i < n; ++i) {
+      auto& block = matrix_.diagonal(i);
+      block.template topLeftCorner<3, 3>() += far_field_.drag * Mat3::Identity();
+      if constexpr (Dof == 6) block.template bottomRightCorner<3, 3>() += far_field_.spin * Mat3::Identity();
+      if (!external_.empty()) rhs.template segment<3>(Dof * i) += external_[i];
+    }
+  }
+
+  // Force on 1 from each lubricated pair at the solved X': f_12 = drive_1 - M11 X1 - M12 X2.
+  void measure_lubrication_stress(const LeesEdwardsBox& box) {
+    const double volume = box_volume(box);
+    for (std::size_t k = 0; k < lubricated_.size(); ++k) {
+      const auto& pair = lubricated_[k];
+      const Eigen::Matrix<double, Dof, 1> f1 = pair.drive.template head<Dof>() -
+                                                pair.self_1 * solution_.template segment<Dof>(Dof * pair.i) -
+                                                matrix_.upper(k) * solution_.template segment<Dof>(Dof * pair.j);
+      const Mat3 virial = pair.r * f1.template head<3>().transpose();
+      stress_.lubrication += virial;
+      pair_virials_.push_back({pair.i, pair.j, virial});
+    }
+    stress_.lubrication /= volume;
+    for (auto& [name, part] : stress_.direct) part /= volume;
+    check_overlap_rule(box);
+  }
+
+  void check_overlap_rule(const LeesEdwardsBox& box) const {
+    const double limit = case_.run.max_overlap_distance;
+    if (limit <= 0 || statistics_.min_centre_distance >= limit) return;
+    throw SimulationFailure("centre distance " + format_number(statistics_.min_centre_distance / (2 * radius_), 3) +
+                            " d between particles " + std::to_string(statistics_.closest_i) + " and " +
+                            std::to_string(statistics_.closest_j) + " at strain " + format_number(box.strain(), 3) +
+                            " (limit run.max_overlap_distance = " + format_number(limit / (2 * radius_), 3) + " d)");
+  }
+
+  // Explicit velocity Verlet with inertia and no solve (physics.md 3, `inertial`).
+  SolveReport step_inertial(double dt);
+
+  Case case_;
+  LeesEdwardsBox box_;
+  double radius_;
+  double viscosity_;
+  std::unique_ptr<LubricationModel> lubrication_;
+  std::vector<std::unique_ptr<DirectForceLaw>> direct_;
+  FarFieldCoefficients far_field_;
+  NeighbourList neighbours_;
+  Mat3 strain_rate_;
+  DynamicsState state_;
+  Positions displacement_since_build_;
+  std::vector<Vec3> external_;
+  std::vector<LubricatedPair<Dof>> lubricated_;
+  BlockSparseMatrix<Dof> matrix_;
+  ConjugateGradient<Dof> solver_;
+  Vector solution_;
+  Vector inertial_acceleration_;
+  StressParts stress_;
+  PairStatistics statistics_;
+  std::vector<PairVirial> pair_virials_;
+};
+
+template <int Dof>
+SolveReport DynamicsImpl<Dof>::step_inertial(double dt) {
+  // Forces at (x, U') with U' the current disturbance velocities: F = b - R X'.
+  const double mass = case_.run.density * sphere_volume(radius_);
+  const double moment = 0.4 * mass * radius_ * radius_;
+  auto acceleration = [&](bool measure) {
+    if (neighbours_.update(state_.positions, box_, displacement_since_build_))
+      for (Vec3& d : displacement_since_build_) d.setZero();
+    Vector rhs = Vector::Zero(Dof * state_.positions.size());
+    assemble(state_.positions, box_, rhs, measure);
+    Vector current = Vector::Zero(rhs.size());
+    for (std::size_t i = 0; i < state_.positions.size(); ++i) {
+      current.template segment<3>(Dof * i) = state_.velocities[i];
+      if constexpr (Dof == 6) current.template segment<3>(Dof * i + 3) = state_.spins[i];
+    }
+    solution_ = current;
+    Vector resisted;
+    matrix_.multiply(current, resisted);
+    Vector force = rhs - resisted;
+    if (!force.allFinite())
+      throw SimulationFailure("non-finite forces at step " + std::to_string(state_.step));
+    if (measure) measure_lubrication_stress(box_);
+    // Disturbance velocity changes also because the particle samples u_inf at a moving y.
+    for (std::size_t i = 0; i < state_.positions.size(); ++i) {
+      force.template segment<3>(Dof * i) /= mass;
+      force(Dof * i) -= box_.shear_rate() * state_.velocities[i].y();
+      if constexpr (Dof == 6) force.template segment<3>(Dof * i + 3) /= moment;
+    }
+    return force;
+  };
+  if (inertial_acceleration_.size() == 0) inertial_acceleration_ = acceleration(false);
+  // Half kick, drift, force at the new positions, half kick.
+  for (std::size_t i = 0; i < state_.positions.size(); ++i) {
+    state_.velocities[i] += 0.5 * dt * inertial_acceleration_.template segment<3>(Dof * i);
+    if constexpr (Dof == 6) state_.spins[i] += 0.5 * dt * inertial_acceleration_.template segment<3>(Dof * i + 3);
+  }
+  Positions velocity(state_.positions.size());
+  for (std::size_t i = 0; i < velocity.size(); ++i)
+    velocity[i] = state_.velocities[i] + Vec3(box_.shear_rate() * state_.positions[i].y(), 0, 0);
+  advance_positions(velocity, dt);
+  inertial_acceleration_ = acceleration(true);
+  for (std::size_t i = 0; i < state_.positions.size(); ++i) {
+    state_.velocities[i] += 0.5 * dt * inertial_acceleration_.template segment<3>(Dof * i);
+    if constexpr (Dof == 6) state_.spins[i] += 0.5 * dt * inertial_acceleration_.template segment<3>(Dof * i + 3);
+  }
+  SolveReport report;
+  report.converged = true;
+  return report;
+}
+
+}  // namespace
+
+Dynamics::Dynamics(const Case& c, const LeesEdwardsBox& box, Positions positions) {
+  const bool spins = c.particles.kind == ParticleKind::sphere;
+  if (spins)
+    impl_ = std::make_unique<DynamicsImpl<6>>(c, box, std::move(positions));
+  else
+    impl_ = std::make_unique<DynamicsImpl<3>>(c, box, std::move(positions));
+}
+Dynamics::~Dynamics() = default;
+Dynamics::Dynamics(Dynamics&&) noexcept = default;
+Dynamics& Dynamics::operator=(Dynamics&&) noexcept = default;
+
+void Dynamics::set_external_forces(std::vector<Vec3> forces) { impl_->set_external_forces(std::move(forces)); }
+SolveReport Dynamics::step() { return impl_->step(); }
+const Positions& Dynamics::positions() const { return impl_->positions(); }
+const Positions& Dynamics::velocities() const { return impl_->velocities(); }
+const Positions& Dynamics::spins() const { return impl_->spins(); }
+const LeesEdwardsBox& Dynamics::box() const { return impl_->box(); }
+std::int64_t Dynamics::step_count() const { return impl_->step_count(); }
+double Dynamics::time() const { return impl_->time(); }
+const StressParts& Dynamics::stress() const { return impl_->stress(); }
+const PairStatistics& Dynamics::pair_statistics() const { return impl_->pair_statistics(); }
+const std::vector<Eigen::Vector3i>& Dynamics::images() const { return impl_->images(); }
+const std::vector<double>& Dynamics::lees_edwards_shift() const { return impl_->lees_edwards_shift(); }
+std::int64_t Dynamics::neighbour_rebuilds() const { return impl_->neighbour_rebuilds(); }
+Json Dynamics::active_terms() const { return impl_->active_terms(); }
+std::vector<Mat3> Dynamics::particle_stress() const { return impl_->particle_stress(); }
+DynamicsState Dynamics::state() const { return impl_->state(); }
+void Dynamics::restore(const DynamicsState& state) { impl_->restore(state); }
+
+}  // namespace froth

@@ -1,0 +1,94 @@
+#pragma once
+// One FLD suspension in time: the state (positions, disturbance velocities and spins, the box), the
+// assembly of (R_iso + R_lub) X' = F_drive + F_direct + F_external over the pair list, its solution,
+// the particle stress of physics.md 7, and the integrators of physics.md 3. Scenes own a Dynamics and
+// decide what to measure; this class knows nothing of scenes or files.
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/case/case.hpp"
+#include "engine/core/vec.hpp"
+#include "engine/dynamics/conjugate_gradient.hpp"
+#include "engine/geometry/box.hpp"
+
+namespace froth {
+
+// Pair statistics over the current neighbour list (physics.md 7 validity).
+struct PairStatistics {
+  double min_centre_distance = INFINITY;
+  int closest_i = -1;
+  int closest_j = -1;
+  int overlapping_pairs = 0;  // r < 2a
+  double deepest_overlap = 0; // max (2a - r) over overlapping pairs, >= 0
+  int pairs_at_cap = 0;       // direct-force laws at their cap (elastic deflection)
+};
+
+// Particle stress tensor split by origin (each Sigma, before dividing by mu gdot).
+struct StressParts {
+  Mat3 stresslet = Mat3::Zero();
+  Mat3 lubrication = Mat3::Zero();
+  std::map<std::string, Mat3> direct;  // by law name: lj, elastic, repulsion
+  Mat3 total() const;
+};
+
+// Everything needed to continue a run exactly (the checkpoint's content, less files and statistics).
+struct DynamicsState {
+  Positions positions, velocities, spins;
+  std::vector<Eigen::Vector3i> images;
+  std::vector<double> lees_edwards_shift;
+  double time = 0;
+  double strain = 0;
+  std::int64_t step = 0;
+  Eigen::VectorXd warm_start;
+};
+
+class Dynamics {
+ public:
+  Dynamics(const Case& c, const LeesEdwardsBox& box, Positions positions);
+  ~Dynamics();
+  Dynamics(Dynamics&&) noexcept;
+  Dynamics& operator=(Dynamics&&) noexcept;
+
+  // Constant external force on each particle (the validation scenes' push); empty: none.
+  void set_external_forces(std::vector<Vec3> forces);
+
+  // Advances one time step with the case's integrator. Returns the solve of the step's first
+  // evaluation (the one the stress is measured at). Throws SimulationFailure on non-finite values or a
+  // solver that did not converge.
+  SolveReport step();
+
+  const Positions& positions() const;
+  const Positions& velocities() const;  // disturbance velocities U' (at the step start)
+  const Positions& spins() const;       // disturbance spins W' (spheres)
+  const LeesEdwardsBox& box() const;
+  std::int64_t step_count() const;
+  double time() const;
+  // Stress at the start of the last step (physics.md 7).
+  const StressParts& stress() const;
+  const PairStatistics& pair_statistics() const;
+  const std::vector<Eigen::Vector3i>& images() const;
+  const std::vector<double>& lees_edwards_shift() const;
+  std::int64_t neighbour_rebuilds() const;
+  // Which terms this case actually computes, e.g. {"lubrication": "full", "far_field": "rigid", ...}.
+  Json active_terms() const;
+  // Per-particle stress (physics.md 7, for pictures): v_p sigma_i summed gives V Sigma_p.
+  std::vector<Mat3> particle_stress() const;
+
+  DynamicsState state() const;
+  void restore(const DynamicsState& state);
+
+  class Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+// The simulation cannot continue: non-finite values, a solver failure, an unphysical overlap.
+class SimulationFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace froth

@@ -1,0 +1,127 @@
+#include "engine/geometry/neighbours.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace froth {
+
+bool NeighbourList::update(const Positions& x, const LeesEdwardsBox& box,
+                           const Positions& disturbance_displacement) {
+  if (!built_) {
+    rebuild(x, box);
+    return true;
+  }
+  double max_displacement = 0;
+  for (const Vec3& d : disturbance_displacement) max_displacement = std::max(max_displacement, d.norm());
+  // Each member moves non-affinely by at most max_displacement; the affine shear changes a pair
+  // vector by at most d_strain * |r_y| with |r_y| < range + skin.
+  const double d_strain = std::abs(box.strain() - strain_at_build_);
+  const double worst = 2 * max_displacement * (1 + d_strain) + d_strain * (range_ + skin_);
+  if (worst < skin_) return false;
+  rebuild(x, box);
+  return true;
+}
+
+void NeighbourList::rebuild(const Positions& x, const LeesEdwardsBox& box) {
+  pairs_.clear();
+  const double reach = range_ + skin_;
+  if (box.periodic()) {
+    const Vec3& L = box.lengths();
+    if (L.minCoeff() < 2 * reach)
+      throw std::invalid_argument("box edge " + std::to_string(L.minCoeff()) +
+                                  " is shorter than twice the interaction reach " + std::to_string(reach) +
+                                  ": a pair would meet more than one image; use more particles");
+  }
+  const bool cells_pay = box.periodic() && (box.lengths() / reach).minCoeff() >= 4;
+  if (cells_pay)
+    build_cells(x, box);
+  else
+    build_all_pairs(x, box);
+  std::sort(pairs_.begin(), pairs_.end(),
+            [](const PairIndex& p, const PairIndex& q) { return p.i != q.i ? p.i < q.i : p.j < q.j; });
+  strain_at_build_ = box.strain();
+  built_ = true;
+  ++rebuilds_;
+}
+
+void NeighbourList::build_all_pairs(const Positions& x, const LeesEdwardsBox& box) {
+  const double reach2 = std::pow(range_ + skin_, 2);
+  const int n = static_cast<int>(x.size());
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      if (box.minimum_image(x[j] - x[i]).squaredNorm() < reach2) pairs_.push_back({i, j});
+}
+
+void NeighbourList::build_cells(const Positions& x, const LeesEdwardsBox& box) {
+  const double reach = range_ + skin_;
+  const Vec3& L = box.lengths();
+  std::array<int, 3> cells{};
+  for (int d = 0; d < 3; ++d) cells[d] = std::max(1, static_cast<int>(std::floor(L[d] / reach)));
+  const Vec3 cell_size(L.x() / cells[0], L.y() / cells[1], L.z() / cells[2]);
+  const int n = static_cast<int>(x.size());
+  auto cell_of = [&](const Vec3& p, int d) {
+    int c = static_cast<int>(std::floor(p[d] / cell_size[d]));
+    return ((c % cells[d]) + cells[d]) % cells[d];
+  };
+  auto flat = [&](int cx, int cy, int cz) { return (cz * cells[1] + cy) * cells[0] + cx; };
+  // Counting sort of particles into cells: deterministic order within a cell.
+  std::vector<int> start(cells[0] * cells[1] * cells[2] + 1, 0), members(n);
+  std::vector<int> cell_index(n);
+  for (int i = 0; i < n; ++i) {
+    cell_index[i] = flat(cell_of(x[i], 0), cell_of(x[i], 1), cell_of(x[i], 2));
+    ++start[cell_index[i] + 1];
+  }
+  for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (int i = 0; i < n; ++i) members[fill[cell_index[i]]++] = i;
+
+  const double reach2 = reach * reach;
+  const double offset_cells = box.lees_edwards_offset() / cell_size.x();
+  std::vector<std::vector<PairIndex>> found(cells[1]);
+#pragma omp parallel for schedule(dynamic)
+  for (int cy = 0; cy < cells[1]; ++cy) {
+    std::vector<int> neighbour_cells;
+    for (int cz = 0; cz < cells[2]; ++cz)
+      for (int cx = 0; cx < cells[0]; ++cx) {
+        neighbour_cells.clear();
+        for (int dy = -1; dy <= 1; ++dy) {
+          const int ny = cy + dy;
+          // Across the y boundary the image row is shifted in x by the Lees-Edwards offset.
+          int shift_lo = 0, shift_hi = 0;
+          if (ny >= cells[1]) {
+            shift_lo = static_cast<int>(std::floor(-offset_cells));
+            shift_hi = shift_lo + 1;
+          } else if (ny < 0) {
+            shift_lo = static_cast<int>(std::floor(offset_cells));
+            shift_hi = shift_lo + 1;
+          }
+          const int wy = (ny + cells[1]) % cells[1];
+          for (int dz = -1; dz <= 1; ++dz) {
+            const int wz = (cz + dz + cells[2]) % cells[2];
+            for (int dx = -1 + shift_lo; dx <= 1 + shift_hi; ++dx) {
+              const int wx = ((cx + dx) % cells[0] + cells[0]) % cells[0];
+              neighbour_cells.push_back(flat(wx, wy, wz));
+            }
+          }
+        }
+        std::sort(neighbour_cells.begin(), neighbour_cells.end());
+        neighbour_cells.erase(std::unique(neighbour_cells.begin(), neighbour_cells.end()), neighbour_cells.end());
+        const int here = flat(cx, cy, cz);
+        for (int a = start[here]; a < start[here + 1]; ++a) {
+          const int i = members[a];
+          for (int c : neighbour_cells)
+            for (int b = start[c]; b < start[c + 1]; ++b) {
+              const int j = members[b];
+              if (j <= i) continue;
+              if (box.minimum_image(x[j] - x[i]).squaredNorm() < reach2) found[cy].push_back({i, j});
+            }
+        }
+      }
+  }
+  for (auto& row : found) pairs_.insert(pairs_.end(), row.begin(), row.end());
+}
+
+}  // namespace froth

@@ -1,0 +1,18 @@
+#pragma once
+// Where a scene's starting positions come from (physics.md 13): inline `positions`, a configuration
+// file (`from`), or a configuration built from phi and count/box+replicate (cached by its parameters).
+#include <string>
+
+#include "engine/case/case.hpp"
+
+namespace froth {
+
+struct StartingPositions {
+  Positions positions;
+  Vec3 box_lengths = Vec3::Zero();
+  Json summary = Json::object();  // how they were made: min distance, q6, cache hit...
+};
+
+StartingPositions starting_positions(const Case& c, const std::string& config_cache_dir);
+
+}  // namespace froth

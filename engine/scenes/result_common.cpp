@@ -1,0 +1,107 @@
+#include "engine/scenes/result_common.hpp"
+
+#include <sys/resource.h>
+
+#include <cmath>
+
+#include "engine/version.hpp"
+
+namespace froth {
+
+namespace {
+
+Json assumptions(const Case& c) {
+  Json list = Json::array();
+  if (c.model.far_field == "bubble")
+    list.push_back("far field `bubble`: the phi corrections of drag and stresslet are borrowed from the "
+                   "rigid-sphere fits (physics.md 5)");
+  if (c.model.far_field != "none")
+    list.push_back("FLD isotropic far field: a mean-field drag, not full many-body hydrodynamics");
+  return list;
+}
+
+Json known_defects(const Case& c) {
+  Json list = Json::array();
+  if (c.model.preset != "published") return list;
+  if (c.is_bubble()) {
+    if (c.model.bubble_squeeze == "published")
+      list.push_back("bubble squeeze coefficient twice the exact value (paper Eq. 3.8)");
+    if (c.model.far_field == "rigid") list.push_back("bubbles carry the rigid-sphere far field (paper's code)");
+    if (c.model.elastic && c.model.elastic->sign == "published")
+      list.push_back("elastic deflection force attractive (sign as coded)");
+    if (c.model.elastic && c.model.elastic->onset == "overlap")
+      list.push_back("elastic force only on overlap (Eq. 3.14c as coded)");
+  } else if (c.model.lubrication == "published") {
+    list.push_back("slide coefficient a_sh (r/2)^2 applied per velocity at the contact point: 4x too weak at d = 1");
+  }
+  return list;
+}
+
+}  // namespace
+
+Json finite_or_null(double value) { return std::isfinite(value) ? Json(value) : Json(nullptr); }
+
+Json base_result(const Case& c) {
+  Json result = Json::object();
+  result["status"] = "ok";
+  result["reason"] = nullptr;
+  result["scene"] = c.scene;
+  result["case_id"] = c.case_id;
+  result["engine_version"] = engine_version();
+  result["model_version"] = model_version;
+  result["case"] = c.resolved;
+  result["assumptions"] = assumptions(c);
+  result["known_defects"] = known_defects(c);
+  result["warnings"] = Json::array();
+  return result;
+}
+
+void SolverStatistics::add(const SolveReport& report) {
+  ++solves_;
+  iterations_ += report.iterations;
+  iterations_max_ = std::max(iterations_max_, report.iterations);
+  final_residual_ = report.relative_residual;
+  residual_max_ = std::max(residual_max_, report.relative_residual);
+}
+
+Json SolverStatistics::to_json() const {
+  return {{"solves", solves_},
+          {"iterations_mean", solves_ ? static_cast<double>(iterations_) / solves_ : 0.0},
+          {"iterations_max", iterations_max_},
+          {"iterations_total", iterations_},
+          {"final_residual", final_residual_},
+          {"max_residual", residual_max_}};
+}
+
+void OverlapStatistics::add(const PairStatistics& pairs, double radius) {
+  ++samples_;
+  const double gap = pairs.min_centre_distance - 2 * radius;
+  if (gap < min_gap_) {
+    min_gap_ = gap;
+    closest_i_ = pairs.closest_i;
+    closest_j_ = pairs.closest_j;
+  }
+  deepest_overlap_ = std::max(deepest_overlap_, pairs.deepest_overlap);
+  max_overlapping_pairs_ = std::max(max_overlapping_pairs_, pairs.overlapping_pairs);
+  if (pairs.overlapping_pairs > 0) ++samples_with_overlap_;
+  max_pairs_at_cap_ = std::max(max_pairs_at_cap_, pairs.pairs_at_cap);
+}
+
+Json OverlapStatistics::to_json(double radius) const {
+  return {{"min_gap", finite_or_null(min_gap_)},
+          {"min_centre_distance_diameters", finite_or_null((min_gap_ + 2 * radius) / (2 * radius))},
+          {"closest_pair", {closest_i_, closest_j_}},
+          {"deepest_overlap", deepest_overlap_},
+          {"max_overlapping_pairs", max_overlapping_pairs_},
+          {"fraction_of_samples_with_overlap",
+           samples_ ? static_cast<double>(samples_with_overlap_) / samples_ : 0.0},
+          {"max_pairs_at_elastic_cap", max_pairs_at_cap_}};
+}
+
+double process_cpu_seconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_utime.tv_sec + usage.ru_stime.tv_sec + 1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
+}  // namespace froth

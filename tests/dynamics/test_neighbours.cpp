@@ -1,0 +1,67 @@
+#include <gtest/gtest.h>
+
+#include <random>
+#include <set>
+
+#include "engine/geometry/neighbours.hpp"
+
+using namespace froth;
+
+namespace {
+
+Positions random_positions(int n, const Vec3& L, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  Positions x(n);
+  for (auto& p : x) p = Vec3(u(rng) * L.x(), u(rng) * L.y(), u(rng) * L.z());
+  return x;
+}
+
+std::set<std::pair<int, int>> brute_force(const Positions& x, const LeesEdwardsBox& box, double reach) {
+  std::set<std::pair<int, int>> pairs;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    for (std::size_t j = i + 1; j < x.size(); ++j)
+      if (box.minimum_image(x[j] - x[i]).norm() < reach) pairs.insert({static_cast<int>(i), static_cast<int>(j)});
+  return pairs;
+}
+
+}  // namespace
+
+// The cell search must find exactly the brute-force pairs at every Lees-Edwards offset, including
+// offsets that are not a whole number of cells.
+TEST(NeighbourList, CellSearchMatchesBruteForceAtAnyOffset) {
+  const Vec3 L(13.0, 11.0, 12.0);
+  const Positions x = random_positions(900, L, 7);
+  for (double strain : {0.0, 0.13, 0.5, 0.77, 1.31}) {
+    LeesEdwardsBox box(L, 1.0);
+    box.set_strain(strain);
+    NeighbourList list(2.0, 0.4);
+    list.rebuild(x, box);
+    std::set<std::pair<int, int>> found;
+    for (const auto& p : list.pairs()) {
+      EXPECT_LT(p.i, p.j);
+      found.insert({p.i, p.j});
+    }
+    EXPECT_EQ(found.size(), list.pairs().size()) << "duplicate pairs at strain " << strain;
+    EXPECT_EQ(found, brute_force(x, box, 2.4)) << "strain " << strain;
+  }
+}
+
+TEST(NeighbourList, KeepsListWhileMotionIsInsideTheSkin) {
+  const Vec3 L(10, 10, 10);
+  const Positions x = random_positions(300, L, 3);
+  LeesEdwardsBox box(L, 1.0);
+  NeighbourList list(2.0, 0.4);
+  Positions moved(x.size(), Vec3::Zero());
+  EXPECT_TRUE(list.update(x, box, moved));
+  moved[5] = Vec3(0.05, 0, 0);
+  EXPECT_FALSE(list.update(x, box, moved));
+  moved[5] = Vec3(0.3, 0, 0);
+  EXPECT_TRUE(list.update(x, box, moved));
+}
+
+TEST(NeighbourList, RefusesBoxesSmallerThanTwiceTheReach) {
+  LeesEdwardsBox box(Vec3(3, 3, 3), 1.0);
+  NeighbourList list(2.0, 0.4);
+  EXPECT_THROW(list.rebuild(random_positions(10, Vec3(3, 3, 3), 1), box), std::invalid_argument);
+}

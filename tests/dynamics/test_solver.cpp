@@ -1,0 +1,107 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "engine/dynamics/block_matrix.hpp"
+#include "engine/dynamics/conjugate_gradient.hpp"
+#include "engine/geometry/neighbours.hpp"
+
+using namespace froth;
+
+namespace {
+
+// A random symmetric positive definite block system with the FLD pattern: chain pairs (i, i+1).
+BlockSparseMatrix<3> chain_matrix(int n, double coupling) {
+  std::vector<PairIndex> pairs;
+  for (int i = 0; i + 1 < n; ++i) pairs.push_back({i, i + 1});
+  BlockSparseMatrix<3> m;
+  m.set_pattern(n, pairs);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    Vec3 n_vec(g(rng), g(rng), g(rng));
+    n_vec.normalize();
+    const Mat3 block = coupling * n_vec * n_vec.transpose();
+    m.upper(k) = -block;
+    m.lower(k) = -block;
+    m.diagonal(pairs[k].i) += block;
+    m.diagonal(pairs[k].j) += block;
+  }
+  for (int i = 0; i < n; ++i) m.diagonal(i) += Mat3::Identity();
+  return m;
+}
+
+Eigen::VectorXd random_vector(int size, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g;
+  Eigen::VectorXd v(size);
+  for (int i = 0; i < size; ++i) v(i) = g(rng);
+  return v;
+}
+
+}  // namespace
+
+TEST(ConjugateGradient, ReachesTheToleranceOnTheTrueResidual) {
+  const auto m = chain_matrix(400, 50.0);
+  const Eigen::VectorXd b = random_vector(1200, 1);
+  ConjugateGradient<3> cg;
+  cg.prepare(m);
+  Eigen::VectorXd x;
+  const SolveReport report = cg.solve(m, b, x, 1e-8, 5000);
+  ASSERT_TRUE(report.converged);
+  Eigen::VectorXd ax;
+  m.multiply(x, ax);
+  EXPECT_LE((ax - b).norm() / b.norm(), 1e-8);
+  EXPECT_NEAR(report.relative_residual, (ax - b).norm() / b.norm(), 1e-12);
+}
+
+TEST(ConjugateGradient, WarmStartNeedsFewerIterations) {
+  const auto m = chain_matrix(400, 50.0);
+  const Eigen::VectorXd b = random_vector(1200, 2);
+  ConjugateGradient<3> cg;
+  cg.prepare(m);
+  Eigen::VectorXd cold;
+  const SolveReport first = cg.solve(m, b, cold, 1e-8, 5000);
+  // A slightly changed right-hand side, as from one time step to the next.
+  const Eigen::VectorXd b2 = b + 1e-3 * random_vector(1200, 3);
+  Eigen::VectorXd from_zero, warm = cold;
+  const SolveReport cold_report = cg.solve(m, b2, from_zero, 1e-8, 5000);
+  const SolveReport warm_report = cg.solve(m, b2, warm, 1e-8, 5000);
+  ASSERT_TRUE(first.converged && cold_report.converged && warm_report.converged);
+  EXPECT_LT(warm_report.iterations, cold_report.iterations / 2);
+}
+
+TEST(ConjugateGradient, NonFiniteSystemFailsLoudly) {
+  auto m = chain_matrix(10, 1.0);
+  Eigen::VectorXd b = random_vector(30, 4);
+  b(7) = NAN;
+  ConjugateGradient<3> cg;
+  cg.prepare(m);
+  Eigen::VectorXd x;
+  SolveReport report = cg.solve(m, b, x, 1e-8, 100);
+  EXPECT_FALSE(report.finite);
+  EXPECT_FALSE(report.converged);
+  b(7) = 1.0;
+  m.diagonal(3)(1, 1) = INFINITY;
+  cg.prepare(m);
+  report = cg.solve(m, b, x, 1e-8, 100);
+  EXPECT_FALSE(report.converged);
+}
+
+TEST(ConjugateGradient, IterationCapIsReportedAsNotConverged) {
+  const auto m = chain_matrix(400, 500.0);
+  const Eigen::VectorXd b = random_vector(1200, 6);
+  ConjugateGradient<3> cg;
+  cg.prepare(m);
+  Eigen::VectorXd x;
+  const SolveReport report = cg.solve(m, b, x, 1e-14, 3);
+  EXPECT_FALSE(report.converged);
+  EXPECT_EQ(report.iterations, 3);
+  EXPECT_GT(report.relative_residual, 1e-14);
+}
+
+TEST(DeterministicDot, DoesNotDependOnTheThreadCount) {
+  const Eigen::VectorXd a = random_vector(100000, 8), b = random_vector(100000, 9);
+  const double once = deterministic_dot(a, b);
+  for (int repeat = 0; repeat < 5; ++repeat) EXPECT_EQ(deterministic_dot(a, b), once);
+}

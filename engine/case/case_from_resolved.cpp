@@ -1,0 +1,100 @@
+// The typed view of a resolved case, and load_case.
+#include <limits>
+
+#include "engine/case/case.hpp"
+
+namespace froth {
+namespace {
+
+std::optional<LennardJonesParams> read_lj(const Json& j) {
+  if (j.is_null()) return std::nullopt;
+  return LennardJonesParams{j.at("epsilon"), j.at("sigma"), j.at("cutoff")};
+}
+
+std::optional<ElasticParams> read_elastic(const Json& j) {
+  if (j.is_null()) return std::nullopt;
+  return ElasticParams{j.at("E"), j.at("delta_max"), j.at("onset"), j.at("sign")};
+}
+
+std::optional<RepulsionParams> read_repulsion(const Json& j) {
+  if (j.is_null()) return std::nullopt;
+  return RepulsionParams{j.at("strength"), j.at("kappa"), j.at("range")};
+}
+
+template <class T>
+void read_if_present(const Json& j, const char* key, T& out) {
+  if (j.contains(key)) out = j.at(key).get<T>();
+}
+
+template <class T>
+void read_optional(const Json& j, const char* key, std::optional<T>& out) {
+  if (j.contains(key) && !j.at(key).is_null()) out = j.at(key).get<T>();
+}
+
+ParticlesSpec read_particles(const Json& j) {
+  ParticlesSpec p;
+  p.kind = j.at("kind") == "sphere" ? ParticleKind::sphere : ParticleKind::bubble;
+  p.radius = j.at("radius");
+  p.phi = j.at("phi");
+  read_optional(j, "count", p.count);
+  read_optional(j, "box", p.box);
+  read_optional(j, "replicate", p.replicate);
+  read_optional(j, "from", p.from);
+  read_optional(j, "from_hash", p.from_hash);
+  if (j.contains("positions"))
+    for (const auto& x : j.at("positions")) p.positions.emplace_back(x.at(0), x.at(1), x.at(2));
+  read_if_present(j, "box_lengths", p.box_lengths);
+  return p;
+}
+
+ModelSpec read_model(const Json& j) {
+  ModelSpec m;
+  m.preset = j.at("preset");
+  read_if_present(j, "lubrication", m.lubrication);
+  read_if_present(j, "bubble_squeeze", m.bubble_squeeze);
+  m.far_field = j.at("far_field");
+  m.h_min = j.at("h_min");
+  m.h_cut = j.at("h_cut").is_null() ? std::numeric_limits<double>::infinity() : j.at("h_cut").get<double>();
+  m.gap_floor = j.at("gap_floor");
+  m.lj = read_lj(j.at("lj"));
+  m.elastic = read_elastic(j.at("elastic"));
+  m.repulsion = read_repulsion(j.at("repulsion"));
+  return m;
+}
+
+RunSpec read_run(const Json& j) {
+  RunSpec r;
+  r.dt = j.at("dt");
+  r.integrator = j.at("integrator");
+  r.sample_every = j.at("sample_every");
+  r.density = j.at("density");
+  r.max_overlap_distance = j.at("max_overlap_distance");
+  // Only scenes that run by strain carry these.
+  read_if_present(j, "strain", r.strain);
+  read_if_present(j, "steady_from", r.steady_from);
+  read_if_present(j, "block_strain", r.block_strain);
+  return r;
+}
+
+}  // namespace
+
+Case case_from_resolved(const Json& resolved_case) {
+  const Json& j = resolved_case;
+  Case c;
+  c.scene = j.at("scene");
+  c.seed = j.at("seed");
+  c.particles = read_particles(j.at("particles"));
+  c.model = read_model(j.at("model"));
+  c.flow = {j.at("flow").at("shear_rate"), j.at("flow").at("viscosity")};
+  c.run = read_run(j.at("run"));
+  c.solver = {j.at("solver").at("tolerance"), j.at("solver").at("max_iterations")};
+  c.output = {j.at("output").at("trajectory_every"), j.at("output").at("checkpoint_every")};
+  c.scene_params = j.value("scene_params", Json::object());
+  c.resolved = resolved_case;
+  c.case_id = case_id(resolved_case);
+  return c;
+}
+
+Case load_case(const Json& user_case) { return case_from_resolved(resolve_case(user_case)); }
+
+}  // namespace froth

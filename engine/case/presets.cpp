@@ -1,0 +1,134 @@
+#include "engine/case/presets.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "engine/core/vec.hpp"
+
+namespace froth {
+namespace {
+
+bool is_published(std::string_view preset) { return preset == "published"; }
+
+Json model_defaults(std::string_view preset, ParticleKind kind, double a) {
+  const bool published = is_published(preset);
+  const bool bubble = kind == ParticleKind::bubble;
+  const Json templates = direct_force_templates(preset, kind, a);
+  Json model = {
+      {"preset", std::string(preset)},
+      {"far_field", bubble && !published ? "bubble" : "rigid"},
+      {"h_min", 0.01 * a},
+      {"h_cut", 0.5 * a},
+      {"gap_floor", bubble && published ? "overlap" : "always"},
+  };
+  if (bubble) {
+    model["bubble_squeeze"] = published ? "published" : "exact";
+    model["lj"] = templates["lj"];
+    model["elastic"] = templates["elastic"];
+    model["repulsion"] = nullptr;
+  } else {
+    model["lubrication"] = published ? "published" : "full";
+    model["lj"] = nullptr;
+    model["elastic"] = nullptr;
+    // The paper's spheres relied on the gap floor alone, which lets them interpenetrate.
+    model["repulsion"] = published ? Json(nullptr) : templates["repulsion"];
+  }
+  return model;
+}
+
+// The xi > 1 where a decreasing function of xi crosses zero (bisection to machine precision).
+template <class F>
+double first_root_above_one(F f) {
+  double low = 1, high = 2;
+  while (f(high) > 0) high *= 2;
+  for (int i = 0; i < 200 && high - low > 1e-15 * high; ++i) {
+    const double mid = 0.5 * (low + high);
+    (f(mid) > 0 ? low : high) = mid;
+  }
+  return low;
+}
+
+}  // namespace
+
+Json direct_force_templates(std::string_view preset, ParticleKind /*kind*/, double a) {
+  const bool published = is_published(preset);
+  return {
+      // The paper's chosen pair (0.008, 0.9) at d = 1.
+      {"lj", {{"epsilon", 0.008}, {"sigma", 1.8 * a}}},
+      {"elastic",
+       {{"E", 100.0},
+        {"delta_max", 0.05 * a},
+        {"onset", published ? "overlap" : "film"},
+        {"sign", published ? "published" : "repulsive"}}},
+      // The LAMMPS cross-check's yukawa/colloid: A = 50, kappa = 100 and cut at 1.06 d, at d = 1.
+      {"repulsion", {{"strength", 50.0}, {"kappa", 50.0 / a}, {"range", 0.12 * a}}},
+  };
+}
+
+Json preset_defaults(std::string_view preset, ParticleKind kind, double a) {
+  const double d = 2 * a;
+  return {
+      {"seed", 1},
+      {"model", model_defaults(preset, kind, a)},
+      {"flow", {{"shear_rate", 1.0}, {"viscosity", 1.0}}},
+      {"run",
+       {{"dt", 0.001},
+        {"integrator", "euler"},
+        {"sample_every", 10},
+        {"density", 1.0},
+        {"max_overlap_distance", (kind == ParticleKind::bubble ? 0.5 : 0.9) * d}}},
+      {"solver", {{"tolerance", 1e-6}, {"max_iterations", 1000}}},
+      {"output", {{"trajectory_every", 0}, {"checkpoint_every", 0}}},
+  };
+}
+
+Json scene_defaults(std::string_view scene, ParticleKind kind, double a) {
+  if (scene == "shear") {
+    // steady_from defaults to 0.2 strain of the resolved strain (computed by the resolver).
+    return {{"run", {{"strain", 10.0}, {"block_strain", 1.0}}}, {"scene_params", Json::object()}};
+  }
+  if (scene == "squeeze") {
+    Json params = {{"force", 1.0}, {"initial_gap", a}, {"duration", nullptr}};
+    if (kind == ParticleKind::sphere) params["end_gap"] = 1e-3 * a;
+    return {
+        // Pure two-body lubrication (physics.md 10): no far field, no direct force, no outer cutoff.
+        {"model",
+         {{"far_field", "none"}, {"h_cut", nullptr}, {"lj", nullptr}, {"elastic", nullptr},
+          {"repulsion", nullptr}}},
+        {"flow", {{"shear_rate", 0.0}}},
+        {"run", {{"max_overlap_distance", 0.0}}},
+        {"scene_params", params},
+    };
+  }
+  if (scene == "push") {
+    return {
+        {"flow", {{"shear_rate", 0.0}}},
+        {"run", {{"max_overlap_distance", 0.0}}},
+        {"scene_params", {{"force", 1.0}, {"duration", nullptr}}},
+    };
+  }
+  throw std::invalid_argument("scene_defaults: unknown scene " + std::string(scene));
+}
+
+bool scene_runs_by_strain(std::string_view scene) { return scene == "shear"; }
+
+double lubrication_xi_limit(ParticleKind kind, std::string_view model, std::string_view far_field) {
+  if (kind == ParticleKind::sphere) return 1.0;
+  const double exact_constant = 2 * (euler_gamma + std::log(2.0));
+  if (model == "published") return std::exp(exact_constant);
+  // R0_dilute / (2 pi mu a): the isolated drags the far field already applies.
+  const double far_field_share = far_field == "bubble" ? 2.0 : far_field == "rigid" ? 3.0 : 0.0;
+  return std::exp(exact_constant - far_field_share);
+}
+
+double squeeze_xi_limit(ParticleKind kind, std::string_view model, std::string_view far_field) {
+  if (kind == ParticleKind::bubble) return lubrication_xi_limit(kind, model, far_field);
+  // a_sq / (6 pi mu a) of physics.md 4; `published` shares the `full` squeeze.
+  if (model == "lammps") return first_root_above_one([](double xi) { return 1 / (4 * xi) - (9.0 / 40) * std::log(xi); });
+  return first_root_above_one([](double xi) {
+    const double L = -std::log(xi);
+    return 1 / (4 * xi) + (9.0 / 40) * L + (3.0 / 112) * xi * L;
+  });
+}
+
+}  // namespace froth

@@ -1,16 +1,36 @@
 #include <iostream>
+#include <memory>
 
 #include "cli/commands.hpp"
+#include "db/store.hpp"
+#include "sweep/progress.hpp"
 
 namespace froth::cli {
 
-// Placeholder until its issue lands: says so honestly and fails.
 Command add_status_command(CLI::App& parent) {
+  auto db_path = std::make_shared<std::string>("froth.db");
+  auto campaign = std::make_shared<std::string>();
   Command command;
-  command.app = parent.add_subcommand("status", "(not implemented yet)");
-  command.run = [] {
-    std::cerr << "froth status: not implemented yet\n";
-    return 3;
+  command.app = parent.add_subcommand(
+      "status", "Progress of the campaigns in a database (also while another process runs one)");
+  command.app->add_option("campaign", *campaign, "campaign name (default: all)");
+  command.app->add_option("--db", *db_path, "results database")->capture_default_str();
+  command.run = [db_path, campaign] {
+    try {
+      const db::Database database(*db_path, db::OpenMode::read_only);
+      const auto name = campaign->empty() ? std::nullopt : std::optional<std::string>(*campaign);
+      const auto summaries = db::campaign_summaries(database, name);
+      if (summaries.empty()) {
+        std::cerr << "froth status: " << (name ? "no campaign named '" + *name + "'" : "no campaigns") << " in "
+                  << *db_path << "\n";
+        return name ? exit_invalid_input : exit_ok;
+      }
+      for (const auto& summary : summaries) std::cout << sweep::status_report(summary, db::unix_now());
+      return exit_ok;
+    } catch (const std::exception& error) {
+      std::cerr << "froth status: " << error.what() << "\n";
+      return exit_invalid_input;
+    }
   };
   return command;
 }

@@ -1,16 +1,46 @@
 #include <iostream>
+#include <memory>
 
 #include "cli/commands.hpp"
+#include "sweep/driver.hpp"
 
 namespace froth::cli {
 
-// Placeholder until its issue lands: says so honestly and fails.
 Command add_sweep_command(CLI::App& parent) {
+  auto options = std::make_shared<sweep::SweepOptions>();
+  auto workers = std::make_shared<int>(0);
+  auto threads = std::make_shared<int>(0);
+  auto timeout = std::make_shared<double>(0);
+  auto worker = std::make_shared<std::string>();
+  auto work_dir = std::make_shared<std::string>();
   Command command;
-  command.app = parent.add_subcommand("sweep", "(not implemented yet)");
-  command.run = [] {
-    std::cerr << "froth sweep: not implemented yet\n";
-    return 3;
+  command.app = parent.add_subcommand(
+      "sweep",
+      "Run a campaign (docs/campaigns.md): validate and expand it, run every case not yet done in a pool\n"
+      "of `froth run` workers, record everything in the database. Run it again to resume.");
+  auto* app = command.app;
+  app->add_option("campaign", options->campaign_file, "campaign JSON file")->required()->check(CLI::ExistingFile);
+  app->add_option("--db", options->db_path, "results database (created if missing)")->capture_default_str();
+  app->add_option("--workers", *workers, "worker processes (default: fill the cores with --threads)")
+      ->check(CLI::PositiveNumber);
+  app->add_option("--threads", *threads, "OpenMP threads per worker (default: cores / workers)")
+      ->check(CLI::PositiveNumber);
+  app->add_option("--retries", options->retries, "extra attempts for a crashed worker")->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app->add_option("--case-timeout", *timeout, "seconds before a case is killed (counts as a crash)")
+      ->check(CLI::PositiveNumber);
+  app->add_flag("--dry-run", options->dry_run, "print the expanded cases (ids, parameters, done or not) and exit");
+  app->add_flag("--retry-failed", options->retry_failed, "run cases recorded as failed again");
+  app->add_option("--work-dir", *work_dir, "folder of the case folders (default: froth-work next to the db)");
+  app->add_option("--worker", *worker, "worker executable (testing): invoked as WORKER run CASE --out DIR --threads T")
+      ->group("");  // advanced: hidden from --help
+  command.run = [options, workers, threads, timeout, worker, work_dir] {
+    if (*workers > 0) options->workers = *workers;
+    if (*threads > 0) options->threads = *threads;
+    if (*timeout > 0) options->case_timeout_seconds = *timeout;
+    if (!worker->empty()) options->worker = *worker;
+    if (!work_dir->empty()) options->work_dir = *work_dir;
+    return sweep::run_sweep(*options, sweep::engine_resolver(), std::cout, std::cerr);
   };
   return command;
 }

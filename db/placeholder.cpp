@@ -1,1 +1,0 @@
-// Placeholder translation unit until the db layer lands (issue 6).

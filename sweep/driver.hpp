@@ -1,0 +1,39 @@
+#pragma once
+// `froth sweep`: validate and expand a campaign, record it, run what is not done on a backend,
+// ingest every result in its own transaction, then store the curves and fits.
+#include <filesystem>
+#include <iosfwd>
+#include <optional>
+
+#include "sweep/resolver.hpp"
+
+namespace froth::sweep {
+
+struct SweepOptions {
+  std::filesystem::path campaign_file;
+  std::filesystem::path db_path = "froth.db";
+  std::optional<int> workers;
+  std::optional<int> threads;
+  int retries = 2;                          // extra attempts after a crash
+  std::optional<double> case_timeout_seconds;
+  bool dry_run = false;
+  bool retry_failed = false;                // re-queue cases recorded as failed
+  std::optional<std::filesystem::path> worker;    // default: this executable
+  std::optional<std::filesystem::path> work_dir;  // default: froth-work next to the database
+};
+
+struct WorkerShape {
+  int workers = 1;
+  int threads = 1;
+};
+// Fills the machine without oversubscribing (workers * threads <= cores) for `cases` to run.
+WorkerShape choose_worker_shape(std::optional<int> workers, std::optional<int> threads, int cores, int cases);
+
+// The process exit code: 0 all cases done, 1 some failed, 2 invalid input (database untouched),
+// 130 interrupted (the same command resumes).
+int run_sweep(const SweepOptions& options, const CaseResolver& resolver, std::ostream& out, std::ostream& err);
+
+// Cores this process may use.
+int available_cores();
+
+}  // namespace froth::sweep

@@ -1,1 +1,0 @@
-// Placeholder translation unit until the sweep driver lands (issue 6).

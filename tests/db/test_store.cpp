@@ -1,0 +1,147 @@
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "db/store.hpp"
+
+namespace fs = std::filesystem;
+using namespace froth::db;
+
+namespace {
+
+fs::path fresh_db(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("froth_test_db_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path path = dir / (name + ".db");
+  for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(path.string() + suffix);
+  return path;
+}
+
+long count(const Database& database, const std::string& sql) {
+  auto statement = database.prepare(sql);
+  statement.step();
+  return static_cast<long>(statement.integer(0));
+}
+
+Json result_with(double eta_r, int samples) {
+  Json series = Json::array();
+  for (int i = 0; i < samples; ++i) series.push_back({0.1 * i, eta_r + 0.01 * i});
+  return {{"status", "ok"},      {"eta_r", eta_r}, {"eta_r_stderr", 0.01},
+          {"eta_r_parts", {{"solvent", 1.0}, {"lj", 0.25}}},
+          {"blocks", 4},         {"series", series}, {"engine_version", "froth test"},
+          {"setup_seconds", 0.5}};
+}
+
+std::vector<Membership> two_cases() {
+  return {{"aaaa", {{"seed", 1}}, {{"x", 1}}, 0, 0}, {"bbbb", {{"seed", 2}}, {{"x", 2}}, 0, 1}};
+}
+
+}  // namespace
+
+TEST(Database, FreshDatabaseIsMigratedOnceToTheCurrentVersion) {
+  const auto path = fresh_db("migrate");
+  { const Database database(path, OpenMode::read_write); EXPECT_EQ(database.schema_version(), current_schema_version()); }
+  const Database again(path, OpenMode::read_write);
+  EXPECT_EQ(count(again, "SELECT count(*) FROM schema_version"), current_schema_version());
+  EXPECT_EQ(count(again, "SELECT count(*) FROM sqlite_master WHERE name = 'results'"), 1);
+}
+
+TEST(Database, ReadOnlyOpenOfAMissingFileFailsWithoutCreatingIt) {
+  const auto path = fresh_db("missing");
+  EXPECT_THROW(Database(path, OpenMode::read_only), DbError);
+  EXPECT_FALSE(fs::exists(path));
+}
+
+TEST(Store, SameCaseInTwoCampaignsIsOneRowLinkedTwice) {
+  const Database database(fresh_db("two_campaigns"), OpenMode::read_write);
+  const auto first = record_campaign(database, {"first", "", Json::object(), "x"}, two_cases());
+  ingest_result(database, "aaaa", result_with(1.5, 3), 2.0);
+  const auto second = record_campaign(database, {"second", "", Json::object(), "x"}, {two_cases()[0]});
+  EXPECT_NE(first, second);
+  EXPECT_EQ(count(database, "SELECT count(*) FROM cases"), 2);
+  EXPECT_EQ(count(database, "SELECT count(*) FROM campaign_cases WHERE case_id = 'aaaa'"), 2);
+  EXPECT_EQ(case_state(database, "aaaa")->status, CaseStatus::done);  // recording again keeps the result
+  EXPECT_EQ(campaign_summaries(database, std::string("second")).front().done, 1);
+}
+
+TEST(Store, IngestingTwiceKeepsOneResultAndOneSeries) {
+  const Database database(fresh_db("ingest"), OpenMode::read_write);
+  record_campaign(database, {"c", "", Json::object(), std::nullopt}, two_cases());
+  ingest_result(database, "aaaa", result_with(1.5, 5), 2.0);
+  ingest_result(database, "aaaa", result_with(1.6, 5), 2.0);
+  EXPECT_EQ(count(database, "SELECT count(*) FROM results"), 1);
+  EXPECT_EQ(count(database, "SELECT count(*) FROM series WHERE case_id = 'aaaa'"), 5);
+  auto row = database.prepare("SELECT eta_r, eta_r_lj, blocks, setup_seconds FROM results");
+  ASSERT_TRUE(row.step());
+  EXPECT_DOUBLE_EQ(row.real(0), 1.6);
+  EXPECT_DOUBLE_EQ(row.real(1), 0.25);
+  EXPECT_EQ(row.integer(2), 4);
+  EXPECT_DOUBLE_EQ(row.real(3), 0.5);
+}
+
+TEST(Store, NaNIsStoredAsNullNeverAsANumber) {
+  const Database database(fresh_db("nan"), OpenMode::read_write);
+  record_campaign(database, {"c", "", Json::object(), std::nullopt}, two_cases());
+  Json result = result_with(1.5, 2);
+  result["eta_r_stderr"] = std::numeric_limits<double>::quiet_NaN();
+  result["series"][1][1] = std::numeric_limits<double>::quiet_NaN();
+  ingest_result(database, "aaaa", result, 1.0);
+  EXPECT_EQ(count(database, "SELECT count(*) FROM results WHERE eta_r_stderr IS NULL"), 1);
+  EXPECT_EQ(count(database, "SELECT count(*) FROM series WHERE eta_r IS NULL"), 1);
+  EXPECT_EQ(count(database, "SELECT count(*) FROM results WHERE eta_r_elastic IS NULL"), 1);  // absent part
+}
+
+TEST(Store, FailureKeepsReasonExitStatusAndLogTail) {
+  const Database database(fresh_db("failure"), OpenMode::read_write);
+  record_campaign(database, {"c", "", Json::object(), std::nullopt}, two_cases());
+  mark_running(database, "bbbb", "host");
+  mark_failed(database, "bbbb", {"overlap below 0.5 d", "exit 1", "last words", std::nullopt, 3.0});
+  auto row = database.prepare("SELECT status, attempts, error, exit_status, log_tail FROM cases WHERE case_id = 'bbbb'");
+  ASSERT_TRUE(row.step());
+  EXPECT_EQ(row.text(0), "failed");
+  EXPECT_EQ(row.integer(1), 1);
+  EXPECT_EQ(row.text(2), "overlap below 0.5 d");
+  EXPECT_EQ(row.text(3), "exit 1");
+  EXPECT_EQ(row.text(4), "last words");
+}
+
+TEST(Store, CurvesRoundTrip) {
+  const Database database(fresh_db("curves"), OpenMode::read_write);
+  const auto id = record_campaign(database, {"c", "", Json::object(), "x"}, two_cases());
+  Curve curve;
+  curve.index = 0;
+  curve.label = "bubble epsilon=0.008";
+  curve.group_keys = {{"particles.kind", "bubble"}};
+  curve.points = {{0.1, 1.2, 0.01, 1, 0, 1}, {0.2, std::nullopt, std::nullopt, 0, 1, 1}};
+  curve.fit = QuadraticFit{2.5, 3.0, 0.01, true, 2};
+  store_curves(database, id, {curve});
+  store_curves(database, id, {curve});  // replaces, never duplicates
+  const auto stored = stored_curves(database, id);
+  ASSERT_EQ(stored.size(), 1u);
+  EXPECT_EQ(stored[0].label, curve.label);
+  ASSERT_EQ(stored[0].points.size(), 2u);
+  EXPECT_FALSE(stored[0].points[1].eta_r.has_value());
+  EXPECT_EQ(stored[0].points[1].replicas_failed, 1);
+  ASSERT_TRUE(stored[0].fit.has_value());
+  EXPECT_DOUBLE_EQ(stored[0].fit->c2, 3.0);
+  EXPECT_TRUE(stored[0].fit->weighted);
+}
+
+TEST(Query, ReadOnlyQueryRefusesWritesAndRunsReads) {
+  const auto path = fresh_db("query");
+  { const Database database(path, OpenMode::read_write); record_campaign(database, {"c", "", Json::object(), std::nullopt}, two_cases()); }
+  const Database read_only(path, OpenMode::read_only);
+  EXPECT_THROW(run_read_only_query(read_only, "DELETE FROM cases"), WriteRefused);
+  EXPECT_THROW(run_read_only_query(read_only, "UPDATE cases SET status = 'done'"), WriteRefused);
+  EXPECT_THROW(run_read_only_query(read_only, "SELECT 1; DELETE FROM cases"), DbError);
+  const Database writable(path, OpenMode::read_write);
+  EXPECT_THROW(run_read_only_query(writable, "DROP TABLE results"), WriteRefused);  // even on a writable handle
+  const QueryResult result = run_read_only_query(read_only, "SELECT case_id, error FROM cases ORDER BY case_id");
+  ASSERT_EQ(result.rows.size(), 2u);
+  EXPECT_EQ(result.columns, (std::vector<std::string>{"case_id", "error"}));
+  EXPECT_EQ(result.rows[0][0].text, "aaaa");
+  EXPECT_FALSE(result.rows[0][1].text.has_value());
+}

@@ -8,6 +8,8 @@
 // matrix = sum c_k B_k^T B_k, drive = -sum c_k B_k^T d_k.
 #include "engine/dynamics/pair_resistance.hpp"
 
+#include <Eigen/Geometry>
+
 namespace froth {
 namespace {
 

@@ -1,5 +1,6 @@
 #include "engine/config/configuration.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -8,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "engine/config/cell_grid.hpp"
 #include "engine/geometry/box.hpp"
@@ -71,6 +74,24 @@ Positions random_placement(int count, double edge, Random& random) {
   for (auto& x : positions)
     for (int d = 0; d < 3; ++d) x[d] = edge * random.u01();
   return positions;
+}
+
+// Orders particles by cell (x fastest), so that neighbours sit close in memory: the force loops are
+// bound by memory access, and random placement leaves a random order (5x slower at N = 30k).
+void sort_spatially(Positions& x, double edge) {
+  const int cells = std::max(1, static_cast<int>(edge));
+  const auto cell_of = [&](const Vec3& p) {
+    long long index = 0;
+    for (int d = 2; d >= 0; --d)
+      index = index * cells + std::min(cells - 1, static_cast<int>(p[d] / edge * cells));
+    return index;
+  };
+  std::vector<std::pair<long long, int>> order(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) order[i] = {cell_of(x[i]), static_cast<int>(i)};
+  std::sort(order.begin(), order.end());
+  Positions sorted(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) sorted[i] = x[order[i].second];
+  x = std::move(sorted);
 }
 
 // Soft-potential forces; returns the smallest centre distance below the cutoff (the cutoff if none).
@@ -245,6 +266,7 @@ InitialConfiguration build_configuration(const ConfigurationRequest& request) {
                                 " d (use more spheres or a larger box)");
   Random random(request.seed);
   Positions x = random_placement(c.base_count, base_edge, random);
+  sort_spatially(x, base_edge);
   c.minimiser_iterations = remove_overlaps(x, base_edge, request.max_minimiser_iterations);
   const double edge = base_edge * request.replicate;
   if (request.replicate > 1) {

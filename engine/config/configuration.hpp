@@ -35,8 +35,11 @@ struct ConfigurationRequest {
   int replicate = 1;
   std::uint64_t seed = 1;
   // Monte Carlo randomisation after replication: stops at this mean displacement (in d) or after
-  // max_sweeps sweeps, whichever comes first. Ignored without replication.
-  double target_displacement_diameters = 1.0;
+  // max_sweeps sweeps, whichever comes first. Ignored without replication. Half a diameter takes
+  // particles out of their first cages (twins in different copies then sit about 0.7 d apart); it
+  // costs about 20 sweeps at phi = 0.3 and about 2000 at phi = 0.5, where the cap keeps the hard
+  // spheres (above freezing, 0.494) from having time to nucleate crystals.
+  double target_displacement_diameters = 0.5;
   int max_sweeps = 2000;
   // Iteration cap of the soft-potential minimiser (an error when reached).
   int max_minimiser_iterations = 200000;
@@ -75,7 +78,7 @@ void write_initial_configuration(const std::string& path, const InitialConfigura
 InitialConfiguration read_initial_configuration(const std::string& path);
 
 // A file-name-safe key naming everything that determines the result (and the builder version),
-// e.g. "config-v1-a0.5-phi0.5-box10-rep4-seed1-disp1-sweeps2000".
+// e.g. "config-v1-a0.5-phi0.5-box10-rep4-seed1-disp0.5-sweeps2000".
 std::string configuration_cache_key(const ConfigurationRequest& request);
 
 }  // namespace froth

@@ -153,7 +153,8 @@ TEST(BuildConfiguration, ReplicatedBaseBoxHasTheCountAndBoxOfThePaperConstructio
   for (int i = 0; i < base; ++i)
     twin_distance += box.minimum_image(c.positions[i + base] - c.positions[i] -
                                        Vec3(5 * diameter, 0, 0)).norm() / base;
-  EXPECT_GT(twin_distance, 0.8 * diameter);
+  // Independent displacements of mean 0.5 d put twins about sqrt(2) x 0.5 d apart.
+  EXPECT_GT(twin_distance, 0.55 * diameter);
 }
 
 TEST(BuildConfiguration, DenseStartsAreLiquidLike) {
@@ -167,6 +168,7 @@ TEST(BuildConfiguration, DenseStartsAreLiquidLike) {
   request.phi = 0.5;
   request.box = 6;
   request.replicate = 2;
+  request.max_sweeps = 300;  // enough to show whether the moves order the spheres, and fast
   const InitialConfiguration replicated = build_configuration(request);
   EXPECT_GE(brute_force_min_distance(replicated), diameter);
   EXPECT_LT(replicated.mean_q6, 0.40);
@@ -238,7 +240,7 @@ TEST(ConfigurationCacheKey, NamesEveryInput) {
   request.replicate = 4;
   request.seed = 1;
   const std::string key = configuration_cache_key(request);
-  EXPECT_EQ(key, "config-v1-a0.5-phi0.5-box10-rep4-seed1-disp1-sweeps2000");
+  EXPECT_EQ(key, "config-v1-a0.5-phi0.5-box10-rep4-seed1-disp0.5-sweeps2000");
   for (auto change : {+[](ConfigurationRequest& r) { r.phi = 0.45; },
                       +[](ConfigurationRequest& r) { r.seed = 2; },
                       +[](ConfigurationRequest& r) { r.radius = 0.7; },

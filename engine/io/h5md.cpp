@@ -18,6 +18,7 @@ static_assert(sizeof(Eigen::Vector3i) == 3 * sizeof(int), "images are written as
 
 constexpr const char* particles_path = "particles/all";
 constexpr const char* position_path = "particles/all/position";
+constexpr const char* eta_r_parts_path = "observables/eta_r_parts";
 
 // Small elements share chunks across frames (one chunk per ~64 KiB); per-particle elements get one
 // chunk per frame, so appending a frame never rewrites an earlier one.
@@ -204,6 +205,8 @@ struct H5mdWriter::State {
   std::size_t particle_count = 0;
   H5mdOptions options;
   std::map<std::string, TimeSeries> series;
+  // Names of the columns of eta_r_parts, fixed by the first frame (attribute `names` in the file).
+  std::vector<std::string> eta_r_part_names;
 
   void create_layout(const std::vector<double>& radius, const std::vector<int>& species,
                      const std::string& creator_version) const {
@@ -246,10 +249,15 @@ struct H5mdWriter::State {
       throw std::runtime_error("H5MD: '" + path + "' holds a different number of particles");
     for (const std::string& series_path : existing_series(file.id()))
       series.emplace(series_path, TimeSeries::open(file.id(), series_path));
+    if (series.count(eta_r_parts_path) != 0) {
+      const hdf5::Group parts = hdf5::open_group(file.id(), eta_r_parts_path);
+      eta_r_part_names = hdf5::read_string_array_attribute(parts.id(), "names");
+    }
   }
 
   std::vector<Entry> entries(const TrajectoryFrame& frame, const std::array<double, 9>& edges,
-                             const std::array<double, 9>& stress, const std::vector<double>& particle_stress) const {
+                             const std::array<double, 9>& stress, const std::vector<double>& parts,
+                             const std::vector<double>& particle_stress) const {
     const hsize_t n = particle_count;
     std::vector<Entry> list;
     const auto add = [&list](std::string path, hid_t file_type, std::vector<hsize_t> shape, std::string unit,
@@ -270,12 +278,8 @@ struct H5mdWriter::State {
         &frame.lees_edwards_offset);
     add("observables/stress", H5T_IEEE_F64LE, {3, 3}, "force length-2", H5T_NATIVE_DOUBLE, stress.data());
     add("observables/eta_r", H5T_IEEE_F64LE, {}, "1", H5T_NATIVE_DOUBLE, &frame.eta_r);
-    std::set<std::string> part_names;
-    for (const auto& [name, value] : frame.eta_r_parts) {
-      if (name.empty() || name.find('/') != std::string::npos || !part_names.insert(name).second)
-        throw std::invalid_argument("H5MD: eta_r part name '" + name + "' is empty, repeated or has a '/'");
-      add("observables/eta_r_parts/" + name, H5T_IEEE_F64LE, {}, "1", H5T_NATIVE_DOUBLE, &value);
-    }
+    if (!parts.empty())
+      add(eta_r_parts_path, H5T_IEEE_F64LE, {parts.size()}, "1", H5T_NATIVE_DOUBLE, parts.data());
     if (frame.particle_stress != nullptr)
       add("observables/particle_stress", H5T_IEEE_F32LE, {n, 3, 3}, "force length-2", H5T_NATIVE_DOUBLE,
           particle_stress.data());
@@ -291,6 +295,22 @@ struct H5mdWriter::State {
       add("observables/" + name, H5T_IEEE_F32LE, {n}, "1", H5T_NATIVE_DOUBLE, values->data());
     }
     return list;
+  }
+
+  // The values of eta_r_parts in the order of eta_r_part_names; the first frame sets the names.
+  std::vector<double> eta_r_part_values(const TrajectoryFrame& frame) {
+    std::vector<std::string> names;
+    std::vector<double> values;
+    for (const auto& [name, value] : frame.eta_r_parts) {
+      if (name.empty() || std::find(names.begin(), names.end(), name) != names.end())
+        throw std::invalid_argument("H5MD: eta_r part name '" + name + "' is empty or repeated");
+      names.push_back(name);
+      values.push_back(value);
+    }
+    if (series.empty()) eta_r_part_names = names;
+    else if (names != eta_r_part_names)
+      throw std::invalid_argument("H5MD: the frame's eta_r_parts differ from the file's (names or order)");
+    return values;
   }
 
   void validate(const TrajectoryFrame& frame) const {
@@ -310,6 +330,10 @@ struct H5mdWriter::State {
       for (const Entry& entry : list)
         series.emplace(entry.path, TimeSeries::create(file.id(), entry.path, entry.file_type, entry.frame_shape,
                                                       entry.unit, options.deflate_level));
+      if (!eta_r_part_names.empty()) {
+        const hdf5::Group parts = hdf5::open_group(file.id(), eta_r_parts_path);
+        hdf5::write_string_array_attribute(parts.id(), "names", eta_r_part_names);
+      }
       return;
     }
     std::set<std::string> wanted;
@@ -361,7 +385,8 @@ void H5mdWriter::write_frame(const TrajectoryFrame& frame) {
     for (const Mat3& sigma : *frame.particle_stress)
       for (double value : row_major(sigma)) particle_stress.push_back(value);
   }
-  const std::vector<Entry> list = state_->entries(frame, edges, stress, particle_stress);
+  const std::vector<double> parts = state_->eta_r_part_values(frame);
+  const std::vector<Entry> list = state_->entries(frame, edges, stress, parts, particle_stress);
   const hdf5::QuietErrors quiet;
   state_->match_layout(list);
   for (const Entry& entry : list) {

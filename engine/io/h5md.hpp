@@ -22,7 +22,10 @@
 //     strain, eta_r                float64 [frames], unit "1"
 //     lees_edwards_offset          float64 [frames], unit "length"
 //     stress                       float64 [frames, 3, 3], unit "force length-2", [i][j] = Sigma_ij
-//     eta_r_parts/<name>           float64 [frames], unit "1"
+//     eta_r_parts                  float64 [frames, parts], unit "1"; the element group's attribute
+//                                  `names` names the columns (solvent, stresslet, lubrication, ...).
+//                                  One element, not a subgroup per part: MDAnalysis' reader needs
+//                                  every child of /observables to be an element.
 //     particle_stress              float32 [frames, N, 3, 3], unit "force length-2" (optional)
 //     <scalar observable>          float64 [frames], unit "1" (e.g. q6_mean)
 //     <particle observable>        float32 [frames, N], unit "1" (e.g. q6)

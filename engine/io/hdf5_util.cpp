@@ -19,7 +19,9 @@ Group open_group(hid_t location, const std::string& name) {
 }
 
 Group create_group(hid_t location, const std::string& name) {
-  return Group(H5Gcreate2(location, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+  const PropertyList link_creation(H5Pcreate(H5P_LINK_CREATE), "create a link creation list");
+  check(H5Pset_create_intermediate_group(link_creation.id(), 1), "allow intermediate groups");
+  return Group(H5Gcreate2(location, name.c_str(), link_creation.id(), H5P_DEFAULT, H5P_DEFAULT),
                "create group '" + name + "'");
 }
 
@@ -96,6 +98,21 @@ std::vector<int> read_int_array_attribute(hid_t object, const std::string& name)
   const hssize_t count = H5Sget_simple_extent_npoints(space.id());
   std::vector<int> values(static_cast<std::size_t>(count < 0 ? 0 : count));
   check(H5Aread(attribute.id(), H5T_NATIVE_INT, values.data()), "read attribute " + name);
+  return values;
+}
+
+std::vector<std::string> read_string_array_attribute(hid_t object, const std::string& name) {
+  const Attribute attribute(H5Aopen(object, name.c_str(), H5P_DEFAULT), "open attribute " + name);
+  const Dataspace space(H5Aget_space(attribute.id()), "get the dataspace of attribute " + name);
+  const hssize_t count = H5Sget_simple_extent_npoints(space.id());
+  std::vector<char*> texts(static_cast<std::size_t>(count < 0 ? 0 : count), nullptr);
+  const Datatype type = variable_string_type();
+  check(H5Aread(attribute.id(), type.id(), texts.data()), "read attribute " + name);
+  std::vector<std::string> values;
+  for (char* text : texts) {
+    values.emplace_back(text == nullptr ? "" : text);
+    H5free_memory(text);
+  }
   return values;
 }
 

@@ -12,6 +12,7 @@ namespace froth::hdf5 {
 bool link_exists(hid_t location, const std::string& path);
 
 Group open_group(hid_t location, const std::string& name);
+// Creates missing intermediate groups of `name` too.
 Group create_group(hid_t location, const std::string& name);
 Group open_or_create_group(hid_t location, const std::string& name);
 Dataset open_dataset(hid_t location, const std::string& name);
@@ -25,6 +26,7 @@ void write_string_array_attribute(hid_t object, const std::string& name,
 void write_int_array_attribute(hid_t object, const std::string& name, const std::vector<int>& values);
 std::string read_string_attribute(hid_t object, const std::string& name);
 std::vector<int> read_int_array_attribute(hid_t object, const std::string& name);
+std::vector<std::string> read_string_array_attribute(hid_t object, const std::string& name);
 
 // Current extent of a dataset, one entry per dimension.
 std::vector<hsize_t> dataset_dims(hid_t dataset);

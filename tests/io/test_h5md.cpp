@@ -1,0 +1,286 @@
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "engine/geometry/box.hpp"
+#include "engine/io/h5md.hpp"
+#include "engine/io/hdf5_util.hpp"
+
+namespace froth {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path fresh_directory(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("froth_test_io_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+bool python_has_h5py() { return std::system("/usr/bin/python3 -c 'import h5py' >/dev/null 2>&1") == 0; }
+
+nlohmann::json to_json(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+nlohmann::json to_json(const Mat3& m) {
+  return {{m(0, 0), m(0, 1), m(0, 2)}, {m(1, 0), m(1, 1), m(1, 2)}, {m(2, 0), m(2, 1), m(2, 2)}};
+}
+
+// A small sheared system whose particles cross every boundary, so image and lees_edwards_shift are
+// exercised; `unwrapped` is the truth the file's unwrapping recipe must reproduce.
+struct MovingSystem {
+  static constexpr std::size_t count = 7;
+  LeesEdwardsBox box{Vec3(6.0, 5.0, 4.0), 1.3};
+  Positions positions, velocities, unwrapped;
+  std::vector<Eigen::Vector3i> images = std::vector<Eigen::Vector3i>(count, Eigen::Vector3i::Zero());
+  std::vector<double> shifts = std::vector<double>(count, 0.0);
+  std::vector<Mat3> particle_stress = std::vector<Mat3>(count);
+  std::vector<double> q6 = std::vector<double>(count);
+  std::mt19937 rng{12345};
+
+  MovingSystem() {
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (std::size_t i = 0; i < count; ++i) {
+      positions.push_back(box.lengths().cwiseProduct(Vec3(unit(rng), unit(rng), unit(rng))));
+      velocities.push_back(Vec3(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5) * 9.0);
+    }
+    unwrapped = positions;
+  }
+
+  void advance(double dt) {
+    box.advance(dt);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    for (std::size_t i = 0; i < count; ++i) {
+      positions[i] += velocities[i] * dt;
+      unwrapped[i] += velocities[i] * dt;
+      box.wrap(positions[i], images[i], shifts[i]);
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) particle_stress[i](r, c) = 10 * r + c + unit(rng);
+      q6[i] = 0.5 + 0.1 * unit(rng);
+    }
+  }
+
+  TrajectoryFrame frame(std::int64_t step, double time) const {
+    TrajectoryFrame f;
+    f.step = step;
+    f.time = time;
+    f.strain = box.strain();
+    f.lees_edwards_offset = box.lees_edwards_offset();
+    f.box_lengths = box.lengths();
+    f.tilt = box.tilt();
+    f.positions = &positions;
+    f.velocities = &velocities;
+    f.images = &images;
+    f.lees_edwards_shift = &shifts;
+    f.stress << 1.5 * time, 2.0 + time, 3, 4, 5, 6, 7, 8, 9 - time;  // distinct entries expose transposes
+    f.eta_r = 1.0 + time;
+    f.eta_r_parts = {{"solvent", 1.0}, {"lubrication", 0.25 * time}, {"lj", 0.75 * time}};
+    f.particle_stress = &particle_stress;
+    f.scalar_observables = {{"q6_mean", 0.1 * time}};
+    f.particle_observables = {{"q6", &q6}};
+    return f;
+  }
+
+  nlohmann::json expected(const TrajectoryFrame& f) const {
+    nlohmann::json frame{{"step", f.step},   {"time", f.time},         {"strain", f.strain},
+                         {"eta_r", f.eta_r}, {"stress", to_json(f.stress)},
+                         {"lees_edwards_offset", f.lees_edwards_offset}, {"tilt", f.tilt},
+                         {"box_lengths", to_json(f.box_lengths)}};
+    for (const auto& [name, value] : f.eta_r_parts) frame["eta_r_parts"].push_back({name, value});  // keeps order
+    frame["q6_mean"] = f.scalar_observables.front().second;
+    for (std::size_t i = 0; i < count; ++i) {
+      frame["position"].push_back(to_json(positions[i]));
+      frame["unwrapped"].push_back(to_json(unwrapped[i]));
+      frame["velocity"].push_back(to_json(velocities[i]));
+      frame["image"].push_back({images[i].x(), images[i].y(), images[i].z()});
+      frame["lees_edwards_shift"].push_back(shifts[i]);
+      frame["particle_stress"].push_back(to_json(particle_stress[i]));
+      frame["q6"].push_back(q6[i]);
+    }
+    return frame;
+  }
+};
+
+const std::vector<double> radii(MovingSystem::count, 0.7);
+const std::vector<int> species{0, 1, 0, 1, 0, 1, 1};
+
+TEST(H5md, FileMatchesTheLayoutCheckedByPython) {
+  if (!python_has_h5py()) GTEST_SKIP() << "/usr/bin/python3 has no h5py";
+  const fs::path dir = fresh_directory("layout");
+  const std::string path = (dir / "trajectory.h5").string();
+  MovingSystem system;
+  nlohmann::json expected{{"count", MovingSystem::count}, {"creator_version", "froth test (abc123)"},
+                          {"radius", radii}, {"species", species}};
+  {
+    H5mdWriter writer(path, MovingSystem::count, radii, species, "froth test (abc123)", false);
+    for (int frame = 0; frame < 6; ++frame) {
+      const TrajectoryFrame f = system.frame(100 * frame, 0.5 * frame);
+      writer.write_frame(f);
+      expected["frames"].push_back(system.expected(f));
+      for (int substep = 0; substep < 4; ++substep) system.advance(0.125);
+    }
+    writer.flush();
+    EXPECT_EQ(writer.frame_count(), 6u);
+  }
+  const fs::path expected_path = dir / "expected.json";
+  std::ofstream(expected_path) << expected.dump();
+  const std::string command = "/usr/bin/python3 " FROTH_SOURCE_DIR "/tests/io/check_h5md.py " + path + " " +
+                              expected_path.string();
+  EXPECT_EQ(std::system(command.c_str()), 0) << command;
+  fs::remove_all(dir);
+}
+
+std::vector<std::int64_t> steps_of(const std::string& path, const std::string& element) {
+  const hdf5::File file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + path);
+  const hdf5::Dataset dataset = hdf5::open_dataset(file.id(), element + "/step");
+  std::vector<std::int64_t> steps(hdf5::dataset_dims(dataset.id())[0]);
+  hdf5::read_dataset(dataset.id(), H5T_NATIVE_INT64, steps.data());
+  const hdf5::Dataset value = hdf5::open_dataset(file.id(), element + "/value");
+  EXPECT_EQ(hdf5::dataset_dims(value.id())[0], steps.size()) << element;
+  return steps;
+}
+
+std::vector<double> strains_of(const std::string& path) {
+  const hdf5::File file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + path);
+  const hdf5::Dataset dataset = hdf5::open_dataset(file.id(), "observables/strain/value");
+  std::vector<double> strains(hdf5::dataset_dims(dataset.id())[0]);
+  hdf5::read_dataset(dataset.id(), H5T_NATIVE_DOUBLE, strains.data());
+  return strains;
+}
+
+TEST(H5md, AppendingAfterARestartDropsFramesFromTheResumedStepOn) {
+  const fs::path dir = fresh_directory("append");
+  const std::string path = (dir / "trajectory.h5").string();
+  MovingSystem system;
+  {
+    H5mdWriter writer(path, MovingSystem::count, radii, species, "v", false);
+    for (int frame = 0; frame < 5; ++frame) {
+      system.box.set_strain(0.1 * frame);
+      writer.write_frame(system.frame(10 * frame, frame));
+    }
+  }
+  // The run resumes from a checkpoint at step 20: frames 20, 30, 40 were written after it.
+  {
+    H5mdWriter writer(path, MovingSystem::count, radii, species, "v", true);
+    EXPECT_EQ(writer.frame_count(), 5u);
+    system.box.set_strain(7.0);
+    writer.write_frame(system.frame(20, 2));
+    EXPECT_EQ(writer.frame_count(), 3u);
+    system.box.set_strain(8.0);
+    writer.write_frame(system.frame(25, 2.5));
+    EXPECT_EQ(writer.frame_count(), 4u);
+  }
+  const std::vector<std::int64_t> expected_steps{0, 10, 20, 25};
+  for (const char* element : {"particles/all/position", "particles/all/velocity", "particles/all/image",
+                              "particles/all/lees_edwards_shift", "particles/all/box/edges", "observables/strain",
+                              "observables/stress", "observables/eta_r_parts", "observables/particle_stress",
+                              "observables/q6", "observables/q6_mean"})
+    EXPECT_EQ(steps_of(path, element), expected_steps) << element;
+  const std::vector<double> strains = strains_of(path);
+  ASSERT_EQ(strains.size(), 4u);
+  EXPECT_EQ(strains[1], 0.1);
+  EXPECT_EQ(strains[2], 7.0);
+  EXPECT_EQ(strains[3], 8.0);
+  fs::remove_all(dir);
+}
+
+TEST(H5md, AppendingToAMissingFileCreatesIt) {
+  const fs::path dir = fresh_directory("append_missing");
+  const std::string path = (dir / "trajectory.h5").string();
+  MovingSystem system;
+  {
+    H5mdWriter writer(path, MovingSystem::count, radii, species, "v", true);
+    writer.write_frame(system.frame(3, 0.3));
+  }
+  EXPECT_EQ(steps_of(path, "particles/all/position"), std::vector<std::int64_t>{3});
+  fs::remove_all(dir);
+}
+
+TEST(H5md, AppendingWithAnotherParticleCountFails) {
+  const fs::path dir = fresh_directory("append_count");
+  const std::string path = (dir / "trajectory.h5").string();
+  { H5mdWriter writer(path, MovingSystem::count, radii, species, "v", false); }
+  EXPECT_THROW(H5mdWriter(path, 3, {0.7, 0.7, 0.7}, {0, 0, 0}, "v", true), std::runtime_error);
+  fs::remove_all(dir);
+}
+
+TEST(H5md, FramesMustKeepTheElementsOfTheFirstFrame) {
+  const fs::path dir = fresh_directory("layout_fixed");
+  const std::string path = (dir / "trajectory.h5").string();
+  MovingSystem system;
+  H5mdWriter writer(path, MovingSystem::count, radii, species, "v", false);
+  writer.write_frame(system.frame(0, 0));
+  TrajectoryFrame without_stress = system.frame(1, 1);
+  without_stress.particle_stress = nullptr;
+  EXPECT_THROW(writer.write_frame(without_stress), std::invalid_argument);
+  TrajectoryFrame extra = system.frame(2, 2);
+  extra.scalar_observables.push_back({"crystalline_fraction", 0.1});
+  EXPECT_THROW(writer.write_frame(extra), std::invalid_argument);
+  TrajectoryFrame short_positions = system.frame(3, 3);
+  const Positions two(2, Vec3::Zero());
+  short_positions.positions = &two;
+  EXPECT_THROW(writer.write_frame(short_positions), std::invalid_argument);
+  TrajectoryFrame reordered = system.frame(4, 4);
+  std::swap(reordered.eta_r_parts[0], reordered.eta_r_parts[1]);
+  EXPECT_THROW(writer.write_frame(reordered), std::invalid_argument);
+  TrajectoryFrame reserved = system.frame(4, 4);
+  reserved.scalar_observables = {{"strain", 0.0}};
+  EXPECT_THROW(writer.write_frame(reserved), std::invalid_argument);
+  EXPECT_EQ(writer.frame_count(), 1u);
+  fs::remove_all(dir);
+}
+
+// Measures the file size per frame of a 60,000-particle run (positions, velocities, images, shifts;
+// with and without per-particle stress) against the budget of a few hundred MB per 100 frames.
+TEST(H5md, SixtyThousandParticlesFitTheSizeBudget) {
+  const fs::path dir = fresh_directory("size");
+  constexpr std::size_t n = 60000;
+  constexpr int frames = 4;
+  const Vec3 lengths(42.0, 42.0, 42.0);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Positions positions(n), velocities(n);
+  std::vector<Eigen::Vector3i> images(n, Eigen::Vector3i::Zero());
+  std::vector<double> shifts(n, 0.0);
+  std::vector<Mat3> particle_stress(n);
+  for (bool with_particle_stress : {false, true}) {
+    const std::string path = (dir / ("trajectory" + std::to_string(with_particle_stress) + ".h5")).string();
+    const auto start = std::chrono::steady_clock::now();
+    {
+      H5mdWriter writer(path, n, std::vector<double>(n, 0.5), std::vector<int>(n, 0), "v", false);
+      for (int frame = 0; frame < frames; ++frame) {
+        for (std::size_t i = 0; i < n; ++i) {
+          positions[i] = lengths.cwiseProduct(Vec3(unit(rng), unit(rng), unit(rng)));
+          velocities[i] = Vec3(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5);
+          images[i] = Eigen::Vector3i(static_cast<int>(unit(rng) * 3), static_cast<int>(unit(rng) * 3), 0);
+          shifts[i] = images[i].y() * 13.7 * frame;
+          particle_stress[i] = Mat3::Random();
+        }
+        TrajectoryFrame f;
+        f.step = frame;
+        f.box_lengths = lengths;
+        f.positions = &positions;
+        f.velocities = &velocities;
+        f.images = &images;
+        f.lees_edwards_shift = &shifts;
+        f.particle_stress = with_particle_stress ? &particle_stress : nullptr;
+        writer.write_frame(f);
+      }
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double bytes_per_frame = static_cast<double>(fs::file_size(path)) / frames;
+    std::cout << "N = 60000, particle_stress " << (with_particle_stress ? "on" : "off") << ": "
+              << bytes_per_frame / 1e6 << " MB per frame, " << seconds / frames << " s per frame\n";
+    RecordProperty(with_particle_stress ? "bytes_per_frame_with_particle_stress" : "bytes_per_frame",
+                   std::to_string(static_cast<long long>(bytes_per_frame)));
+    EXPECT_LT(bytes_per_frame, (with_particle_stress ? 5e6 : 3e6));
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace froth

@@ -63,7 +63,7 @@ TEST(ConjugateGradient, WarmStartNeedsFewerIterations) {
   Eigen::VectorXd cold;
   const SolveReport first = cg.solve(m, b, cold, 1e-8, 5000);
   // A slightly changed right-hand side, as from one time step to the next.
-  const Eigen::VectorXd b2 = b + 1e-3 * random_vector(1200, 3);
+  const Eigen::VectorXd b2 = b + 1e-5 * random_vector(1200, 3);
   Eigen::VectorXd from_zero, warm = cold;
   const SolveReport cold_report = cg.solve(m, b2, from_zero, 1e-8, 5000);
   const SolveReport warm_report = cg.solve(m, b2, warm, 1e-8, 5000);

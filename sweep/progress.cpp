@@ -8,8 +8,12 @@ namespace froth::sweep {
 
 std::string format_duration(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) return "?";
-  const long total = std::lround(seconds);
   char text[32];
+  if (seconds < 10) {
+    std::snprintf(text, sizeof text, "%.1fs", seconds);
+    return text;
+  }
+  const long total = std::lround(seconds);
   if (total >= 3600)
     std::snprintf(text, sizeof text, "%ldh%02ldm", total / 3600, (total % 3600) / 60);
   else if (total >= 60)

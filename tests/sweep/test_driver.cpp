@@ -1,0 +1,231 @@
+// The driver end to end through the froth binary, with fake workers (shell scripts) in place of
+// `froth run`: retries, physics failures, resume after SIGKILL, status while running, read-only query.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "db/store.hpp"
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+namespace {
+
+struct Scratch {
+  fs::path dir;
+  explicit Scratch(const std::string& name)
+      : dir(fs::temp_directory_path() / ("froth_test_sweep_" + std::to_string(::getpid()) + "_" + name)) {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  ~Scratch() { fs::remove_all(dir); }
+  fs::path db() const { return dir / "t.db"; }
+  fs::path write(const std::string& name, const std::string& text, bool executable = false) const {
+    const fs::path path = dir / name;
+    std::ofstream(path) << text;
+    if (executable) fs::permissions(path, fs::perms::owner_all, fs::perm_options::add);
+    return path;
+  }
+};
+
+// The fake worker: reads phi from case.json, writes result.json (atomically) with eta_r = 1 + 2.5 phi.
+// BEHAVIOUR picks what goes wrong: crash_once (signal on the first attempt, marker file), physics
+// failure at phi 0.2, persistent crash at phi 0.3.
+std::string fake_worker(const std::string& behaviour, double sleep_seconds = 0.0) {
+  return R"(#!/bin/bash
+case_file=$2; out=$4
+phi=$(grep -o '"phi": *[0-9.e-]*' "$case_file" | head -1 | sed 's/.*: *//')
+sleep )" + std::to_string(sleep_seconds) + R"(
+behaviour=)" + behaviour + R"(
+if [ "$behaviour" = crash_once ] && [ ! -f "$out/crashed_once" ]; then touch "$out/crashed_once"; kill -9 $$; fi
+if [ "$behaviour" = mixed ] && [ "$phi" = 0.2 ]; then
+  echo '{"status": "failed", "reason": "overlap below max_overlap_distance"}' > "$out/result.json"; exit 1; fi
+if [ "$behaviour" = mixed ] && [ "$phi" = 0.3 ]; then echo "boom: segfault imitation" >&2; exit 139; fi
+eta=$(awk "BEGIN{print 1 + 2.5*$phi}")
+echo "{\"status\": \"ok\", \"eta_r\": $eta, \"eta_r_stderr\": 0.01, \"series\": [[0.5, $eta], [1.0, $eta], [1.5, $eta]]}" > "$out/result.json.tmp"
+mv "$out/result.json.tmp" "$out/result.json"
+)";
+}
+
+std::string campaign(const std::string& name, const std::string& phis) {
+  return R"({"name": ")" + name + R"(", "base": {"scene": "shear", "particles": {"kind": "bubble", "count": 20},
+  "run": {"strain": 1}}, "sweeps": [{"particles.phi": [)" + phis + R"(]}], "fit": {"x": "particles.phi"}})";
+}
+
+struct Output {
+  int code = -1;
+  std::string text;
+};
+
+// Runs the froth binary with the arguments (shell-quoted by the caller), capturing stdout and stderr.
+Output run_froth(const std::string& arguments) {
+  Output output;
+  FILE* pipe = ::popen((std::string(FROTH_BINARY) + " " + arguments + " 2>&1").c_str(), "r");
+  char buffer[4096];
+  while (const std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) output.text.append(buffer, n);
+  const int status = ::pclose(pipe);
+  output.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return output;
+}
+
+pid_t spawn_froth(const std::vector<std::string>& arguments, const fs::path& log) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::freopen(log.c_str(), "w", stdout);
+    std::freopen(log.c_str(), "a", stderr);
+    std::vector<std::string> args = {FROTH_BINARY};
+    args.insert(args.end(), arguments.begin(), arguments.end());
+    std::vector<char*> argv;
+    for (auto& arg : args) argv.push_back(arg.data());
+    argv.push_back(nullptr);
+    ::execv(FROTH_BINARY, argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+long count(const fs::path& db, const std::string& sql) {
+  const froth::db::Database database(db, froth::db::OpenMode::read_only);
+  auto statement = database.prepare(sql);
+  statement.step();
+  return static_cast<long>(statement.integer(0));
+}
+
+// While the driver may still be creating the database.
+long count_when_ready(const fs::path& db, const std::string& sql) {
+  try {
+    return fs::exists(db) ? count(db, sql) : 0;
+  } catch (const froth::db::DbError&) {
+    return 0;
+  }
+}
+
+std::string sweep_arguments(const Scratch& scratch, const fs::path& campaign_file, const fs::path& worker) {
+  return campaign_file.string() + " --db " + scratch.db().string() + " --worker " + worker.string();
+}
+
+}  // namespace
+
+TEST(Driver, CrashedWorkerIsRetriedAndSucceeds) {
+  const Scratch scratch("retry");
+  const auto worker = scratch.write("worker.sh", fake_worker("crash_once"), true);
+  const auto file = scratch.write("c.json", campaign("retry", "0.1, 0.2"));
+  const Output run = run_froth("sweep " + sweep_arguments(scratch, file, worker) + " --workers 2 --threads 1");
+  EXPECT_EQ(run.code, 0) << run.text;
+  EXPECT_EQ(count(scratch.db(), "SELECT count(*) FROM cases WHERE status = 'done' AND attempts = 2"), 2);
+  EXPECT_EQ(count(scratch.db(), "SELECT count(*) FROM results"), 2);
+  EXPECT_NE(run.text.find("[retry]"), std::string::npos) << run.text;
+}
+
+TEST(Driver, PhysicsFailureIsNotRetriedCrashesAreThenFailedAndTheCampaignGoesOn) {
+  const Scratch scratch("mixed");
+  const auto worker = scratch.write("worker.sh", fake_worker("mixed"), true);
+  const auto file = scratch.write("c.json", campaign("mixed", "0.1, 0.2, 0.3, 0.4"));
+  const Output run = run_froth("sweep " + sweep_arguments(scratch, file, worker) + " --retries 1 --workers 2");
+  EXPECT_EQ(run.code, 1) << run.text;  // some failed
+  const auto db = scratch.db();
+  EXPECT_EQ(count(db, "SELECT count(*) FROM cases WHERE status = 'done'"), 2);
+  EXPECT_EQ(count(db, "SELECT count(*) FROM cases WHERE status = 'failed' AND attempts = 1 AND "
+                      "error = 'overlap below max_overlap_distance' AND exit_status = 'exit 1'"), 1);
+  EXPECT_EQ(count(db, "SELECT count(*) FROM cases WHERE status = 'failed' AND attempts = 2 AND "
+                      "exit_status = 'exit 139' AND log_tail LIKE '%boom: segfault imitation%'"), 1);
+  const Output table = run_froth("table mixed --format csv --db " + db.string());
+  EXPECT_EQ(table.code, 0) << table.text;
+  EXPECT_NE(table.text.find("0.2,failed"), std::string::npos) << table.text;
+  EXPECT_NE(table.text.find("0.3,failed"), std::string::npos) << table.text;
+  EXPECT_NE(table.text.find("0.1,1.2500 ± 0.01"), std::string::npos) << table.text;
+  EXPECT_NE(table.text.find("\nc1,"), std::string::npos) << table.text;
+}
+
+TEST(Driver, ResumeAfterSigkillLosesAndDuplicatesNothing) {
+  const Scratch scratch("resume");
+  const auto worker = scratch.write("worker.sh", fake_worker("ok", 0.3), true);
+  const auto file = scratch.write("c.json", campaign("resume", "0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4"));
+  const pid_t driver = spawn_froth({"sweep", file.string(), "--db", scratch.db().string(), "--worker", worker.string(),
+                                    "--workers", "2", "--threads", "1"},
+                                   scratch.dir / "first.log");
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  while (std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(50ms);
+    if (count_when_ready(scratch.db(), "SELECT count(*) FROM results") >= 2) break;
+  }
+  ::kill(driver, SIGKILL);
+  ::waitpid(driver, nullptr, 0);
+  const long done_before = count(scratch.db(), "SELECT count(*) FROM results");
+  ASSERT_GE(done_before, 2);
+  ASSERT_LT(done_before, 8) << "the driver finished before it was killed: slow the fake worker";
+  EXPECT_EQ(count(scratch.db(), "SELECT count(*) FROM cases WHERE status = 'done'"), done_before);
+
+  const Output again = run_froth("sweep " + sweep_arguments(scratch, file, worker) + " --workers 2");
+  EXPECT_EQ(again.code, 0) << again.text;
+  EXPECT_EQ(count(scratch.db(), "SELECT count(*) FROM results"), 8);
+  EXPECT_EQ(count(scratch.db(), "SELECT count(*) FROM series"), 8 * 3);
+  EXPECT_EQ(count(scratch.db(), "SELECT count(*) FROM campaign_cases"), 8);
+  EXPECT_EQ(count(scratch.db(), "SELECT count(*) FROM cases WHERE status = 'done'"), 8);
+  // Finished cases were not run again: only the (at most 2) interrupted ones ran twice.
+  EXPECT_LE(count(scratch.db(), "SELECT count(*) FROM cases WHERE attempts > 1"), 2);
+  EXPECT_LE(count(scratch.db(), "SELECT sum(attempts) FROM cases"), 8 + 2);
+  const Output dry = run_froth("sweep " + sweep_arguments(scratch, file, worker) + " --dry-run");
+  EXPECT_EQ(dry.code, 0);
+  EXPECT_NE(dry.text.find("8 done"), std::string::npos) << dry.text;
+}
+
+TEST(Driver, StatusShowsACampaignRunByAnotherProcess) {
+  const Scratch scratch("status");
+  const auto worker = scratch.write("worker.sh", fake_worker("ok", 0.4), true);
+  const auto file = scratch.write("c.json", campaign("watched", "0.1, 0.2, 0.3, 0.4"));
+  const pid_t driver = spawn_froth({"sweep", file.string(), "--db", scratch.db().string(), "--worker", worker.string(),
+                                    "--workers", "1", "--threads", "1"},
+                                   scratch.dir / "sweep.log");
+  bool saw_running = false;
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  while (!saw_running && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(50ms);
+    if (!fs::exists(scratch.db())) continue;
+    const Output status = run_froth("status watched --db " + scratch.db().string());
+    saw_running = status.code == 0 && status.text.find("1 running") != std::string::npos;
+  }
+  int exit_status = 0;
+  ::waitpid(driver, &exit_status, 0);
+  EXPECT_TRUE(saw_running);
+  EXPECT_TRUE(WIFEXITED(exit_status) && WEXITSTATUS(exit_status) == 0);
+  const Output final_status = run_froth("status --db " + scratch.db().string());
+  EXPECT_NE(final_status.text.find("4 done, 0 failed, 0 running, 0 queued of 4"), std::string::npos) << final_status.text;
+}
+
+TEST(Driver, InvalidCampaignExitsTwoAndLeavesNoDatabase) {
+  const Scratch scratch("invalid");
+  const auto worker = scratch.write("worker.sh", fake_worker("ok"), true);
+  const auto file = scratch.write("c.json", R"({"name": "bad", "base": {"scene": "shear",
+    "particles": {"kind": "bubble", "count": 20, "phi": 0.1}, "run": {"strain": 1}},
+    "sweeps": [{"model.lj": [{"epsilon": 0.01, "sigma": 0.9}, {"epsilon": -1, "sigma": 0.9}]}]})");
+  const Output run = run_froth("sweep " + sweep_arguments(scratch, file, worker));
+  EXPECT_EQ(run.code, 2) << run.text;
+  EXPECT_NE(run.text.find("sweeps[0][\"model.lj\"][1].epsilon: "), std::string::npos) << run.text;
+  EXPECT_FALSE(fs::exists(scratch.db()));
+}
+
+TEST(Driver, QueryIsReadOnly) {
+  const Scratch scratch("query");
+  const auto worker = scratch.write("worker.sh", fake_worker("ok"), true);
+  const auto file = scratch.write("c.json", campaign("q", "0.1, 0.2"));
+  ASSERT_EQ(run_froth("sweep " + sweep_arguments(scratch, file, worker)).code, 0);
+  const Output refused = run_froth("query --db " + scratch.db().string() + " \"DELETE FROM results\"");
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_NE(refused.text.find("read-only"), std::string::npos) << refused.text;
+  EXPECT_EQ(count(scratch.db(), "SELECT count(*) FROM results"), 2);
+  const Output csv = run_froth("query --format csv --db " + scratch.db().string() +
+                           " \"SELECT count(*) AS n, NULL AS missing FROM results\"");
+  EXPECT_EQ(csv.code, 0);
+  EXPECT_EQ(csv.text, "n,missing\n2,\n");
+  const Output json = run_froth("query --format json --db " + scratch.db().string() +
+                            " \"SELECT count(*) AS n, NULL AS missing FROM results\"");
+  EXPECT_EQ(froth::db::Json::parse(json.text), froth::db::Json::parse(R"([{"n": 2, "missing": null}])"));
+}

@@ -234,6 +234,29 @@ TEST(H5md, FramesMustKeepTheElementsOfTheFirstFrame) {
   fs::remove_all(dir);
 }
 
+TEST(H5md, AnOpenBoxHasNoPeriodicBoundaries) {
+  const fs::path dir = fresh_directory("open_box");
+  const std::string path = (dir / "trajectory.h5").string();
+  const LeesEdwardsBox box = LeesEdwardsBox::open();
+  const Positions positions{Vec3(-1.0, 0, 0), Vec3(1.0, 0, 0)};
+  {
+    H5mdOptions options;
+    options.periodic = false;
+    H5mdWriter writer(path, 2, {0.7, 0.7}, {0, 0}, "v", false, options);
+    TrajectoryFrame f;
+    f.box_lengths = box.lengths();
+    f.positions = &positions;
+    writer.write_frame(f);
+  }
+  const hdf5::File file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + path);
+  const hdf5::Group group = hdf5::open_group(file.id(), "particles/all/box");
+  EXPECT_EQ(hdf5::read_string_array_attribute(group.id(), "boundary"),
+            (std::vector<std::string>{"none", "none", "none"}));
+  EXPECT_FALSE(hdf5::link_exists(file.id(), "particles/all/velocity"));
+  EXPECT_TRUE(hdf5::link_exists(file.id(), "particles/all/position/value"));
+  fs::remove_all(dir);
+}
+
 // Measures the file size per frame of a 60,000-particle run (positions, velocities, images, shifts;
 // with and without per-particle stress) against the budget of a few hundred MB per 100 frames.
 TEST(H5md, SixtyThousandParticlesFitTheSizeBudget) {

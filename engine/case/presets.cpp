@@ -1,6 +1,9 @@
 #include "engine/case/presets.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
 #include <stdexcept>
 
 #include "engine/core/vec.hpp"
@@ -17,8 +20,8 @@ Json model_defaults(std::string_view preset, ParticleKind kind, double a) {
   Json model = {
       {"preset", std::string(preset)},
       {"far_field", bubble && !published ? "bubble" : "rigid"},
-      {"h_min", 0.01 * a},
-      {"h_cut", 0.5 * a},
+      {"h_min", tidy_default(0.01 * a)},
+      {"h_cut", tidy_default(0.5 * a)},
       {"gap_floor", bubble && published ? "overlap" : "always"},
   };
   if (bubble) {
@@ -50,18 +53,26 @@ double first_root_above_one(F f) {
 
 }  // namespace
 
+double tidy_default(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.15g", value);
+  const double decimal = std::strtod(text, nullptr);
+  // Only a rounding artefact is tidied: 50 / 0.35 keeps all its digits.
+  return std::abs(decimal - value) <= 2 * std::numeric_limits<double>::epsilon() * std::abs(value) ? decimal : value;
+}
+
 Json direct_force_templates(std::string_view preset, ParticleKind /*kind*/, double a) {
   const bool published = is_published(preset);
   return {
       // The paper's chosen pair (0.008, 0.9) at d = 1.
-      {"lj", {{"epsilon", 0.008}, {"sigma", 1.8 * a}}},
+      {"lj", {{"epsilon", 0.008}, {"sigma", tidy_default(1.8 * a)}}},
       {"elastic",
        {{"E", 100.0},
-        {"delta_max", 0.05 * a},
+        {"delta_max", tidy_default(0.05 * a)},
         {"onset", published ? "overlap" : "film"},
         {"sign", published ? "published" : "repulsive"}}},
       // The LAMMPS cross-check's yukawa/colloid: A = 50, kappa = 100 and cut at 1.06 d, at d = 1.
-      {"repulsion", {{"strength", 50.0}, {"kappa", 50.0 / a}, {"range", 0.12 * a}}},
+      {"repulsion", {{"strength", 50.0}, {"kappa", tidy_default(50.0 / a)}, {"range", tidy_default(0.12 * a)}}},
   };
 }
 
@@ -76,7 +87,7 @@ Json preset_defaults(std::string_view preset, ParticleKind kind, double a) {
         {"integrator", "euler"},
         {"sample_every", 10},
         {"density", 1.0},
-        {"max_overlap_distance", (kind == ParticleKind::bubble ? 0.5 : 0.9) * d}}},
+        {"max_overlap_distance", tidy_default((kind == ParticleKind::bubble ? 0.5 : 0.9) * d)}}},
       {"solver", {{"tolerance", 1e-6}, {"max_iterations", 1000}}},
       {"output", {{"trajectory_every", 0}, {"checkpoint_every", 0}}},
   };
@@ -89,7 +100,7 @@ Json scene_defaults(std::string_view scene, ParticleKind kind, double a) {
   }
   if (scene == "squeeze") {
     Json params = {{"force", 1.0}, {"initial_gap", a}, {"duration", nullptr}};
-    if (kind == ParticleKind::sphere) params["end_gap"] = 1e-3 * a;
+    if (kind == ParticleKind::sphere) params["end_gap"] = tidy_default(1e-3 * a);
     return {
         // Pure two-body lubrication (physics.md 10): no far field, no direct force, no outer cutoff.
         {"model",

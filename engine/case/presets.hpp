@@ -10,6 +10,11 @@
 
 namespace froth {
 
+// A computed default rounded to 15 significant digits where that moves it by at most 2 ulp, so that
+// 1.8 a at a = 0.4 is the 0.72 a user would write (the product in binary is 0.7200000000000001) and
+// both spell one case; values that are not short decimals (50 / 0.35) keep every digit.
+double tidy_default(double value);
+
 // Built-in defaults of one (preset, kind) in the shape of a resolved case: sections `seed`, `model`,
 // `flow`, `run`, `solver`, `output`. Direct forces that are off are null. Lengths scale with `radius`.
 Json preset_defaults(std::string_view preset, ParticleKind kind, double radius);

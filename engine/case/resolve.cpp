@@ -204,7 +204,7 @@ void resolve_scene_particles(const Section& p, const Context& c, Json& out) {
     out["box_lengths"] = Json::array();
   } else {
     std::vector<double> lengths;
-    for (const double n : push_box_in_diameters) lengths.push_back(n * 2 * c.radius);
+    for (const double n : push_box_in_diameters) lengths.push_back(tidy_default(n * 2 * c.radius));
     out["count"] = static_cast<int>(push_positions_in_diameters.size());
     out["box_lengths"] = lengths;
     out["phi"] = volume_fraction(out["count"], c.radius, lengths);
@@ -245,7 +245,7 @@ Json resolve_lj(const Section& model, const Context& c) {
   const std::string path = model.path("lj");
   const double epsilon = schema::non_negative(o["epsilon"], path + ".epsilon");
   const double sigma = schema::positive(o["sigma"], path + ".sigma");
-  const double cutoff = o.contains("cutoff") ? schema::positive(o["cutoff"], path + ".cutoff") : 2.5 * sigma;
+  const double cutoff = o.contains("cutoff") ? schema::positive(o["cutoff"], path + ".cutoff") : tidy_default(2.5 * sigma);
   if (epsilon == 0) return nullptr;  // no force: one case however it is written
   return {{"epsilon", epsilon}, {"sigma", sigma}, {"cutoff", cutoff}};
 }
@@ -377,7 +377,7 @@ Json resolve_run(const Section& r, const Context& c) {
     return out;
   }
   const double strain = schema::positive(r.value_or("strain", d["strain"]), r.path("strain"));
-  const Json steady_default = 0.2 * strain;
+  const Json steady_default = tidy_default(0.2 * strain);
   const Json& steady_value = r.value_or("steady_from", steady_default);
   const double steady_from = schema::non_negative(steady_value, r.path("steady_from"));
   schema::require_below(steady_from, strain, r.path("steady_from"), "run.strain", steady_value);

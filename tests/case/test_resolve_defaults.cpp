@@ -331,3 +331,16 @@ TEST(CaseLimits, SphereSqueezeLimitIsTheRootOfASq) {
 
 }  // namespace
 }  // namespace froth
+
+namespace froth {
+namespace {
+
+TEST(CaseDefaults, TidyDefaultsOnlyRemoveRoundingArtefacts) {
+  EXPECT_EQ(tidy_default(1.8 * 0.4), 0.72);
+  EXPECT_EQ(tidy_default(50 / 0.35), 50 / 0.35);
+  EXPECT_EQ(tidy_default(0.1 + 0.2), 0.3);
+  EXPECT_EQ(tidy_default(1.0 / 3.0), 1.0 / 3.0);
+}
+
+}  // namespace
+}  // namespace froth

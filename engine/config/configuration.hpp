@@ -37,8 +37,9 @@ struct ConfigurationRequest {
   // Monte Carlo randomisation after replication: stops at this mean displacement (in d) or after
   // max_sweeps sweeps, whichever comes first. Ignored without replication. Half a diameter takes
   // particles out of their first cages (twins in different copies then sit about 0.7 d apart); it
-  // costs about 20 sweeps at phi = 0.3 and about 2000 at phi = 0.5, where the cap keeps the hard
-  // spheres (above freezing, 0.494) from having time to nucleate crystals.
+  // costs about 50 sweeps at phi = 0.3, while at phi = 0.5 the cap ends it near 0.47 d. The cap
+  // also bounds the time hard spheres above freezing (0.494) get to nucleate crystals (measured:
+  // crystalline fraction <= 0.001 after 2000 sweeps at 0.5 and 6000 at 0.55).
   double target_displacement_diameters = 0.5;
   int max_sweeps = 2000;
   // Iteration cap of the soft-potential minimiser (an error when reached).

@@ -12,6 +12,7 @@
 #include "engine/case/case.hpp"
 #include "engine/io/atomic_file.hpp"
 #include "engine/scenes/progress.hpp"
+#include "engine/scenes/run_files.hpp"
 #include "engine/scenes/scene.hpp"
 
 namespace froth::cli {
@@ -73,13 +74,25 @@ int run_case(const RunOptions& options) {
   Json result;
   try {
     result = scene->run(c, context);
+  } catch (const CaseError& e) {
+    // Found only once the run starts, e.g. --out holding another case's checkpoint.
+    std::cerr << "froth run: " << e.what() << "\n";
+    return exit_invalid_input;
   } catch (const std::exception& e) {
     // Errors the case validation could not foresee (e.g. a configuration that cannot be built).
     std::cerr << "froth run: " << e.what() << "\n";
     result = {{"status", "failed"}, {"reason", e.what()}, {"case_id", c.case_id}, {"case", c.resolved}};
   }
+  if (result.value("status", "") == "interrupted") {
+    // The checkpoint holds the state; no result yet. A rerun of the same command resumes.
+    std::cerr << "\nfroth run: interrupted at step " << result.value("step", 0) << ", checkpoint written to "
+              << checkpoint_path(options.out_dir) << "; run the same command again to resume\n";
+    return 128 + static_cast<int>(stop_signal);
+  }
   const std::string result_path = (std::filesystem::path(options.out_dir) / "result.json").string();
   write_text_atomically(result_path, result.dump(2) + "\n");
+  // The result supersedes the checkpoint.
+  std::filesystem::remove(checkpoint_path(options.out_dir));
   const bool ok = result.value("status", "") == "ok";
   if (!options.quiet) {
     std::ostringstream summary;

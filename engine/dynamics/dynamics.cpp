@@ -163,6 +163,7 @@ class DynamicsImpl final : public Dynamics::Impl {
     DynamicsState s = state_;
     s.strain = box_.strain();
     s.warm_start = solution_;
+    s.integrator_memory = inertial_acceleration_;
     return s;
   }
 
@@ -170,6 +171,7 @@ class DynamicsImpl final : public Dynamics::Impl {
     state_ = s;
     box_.set_strain(s.strain);
     solution_ = s.warm_start;
+    inertial_acceleration_ = s.integrator_memory;
     displacement_since_build_.assign(state_.positions.size(), Vec3::Zero());
     neighbours_.rebuild(state_.positions, box_);
   }

@@ -42,6 +42,7 @@ struct DynamicsState {
   double strain = 0;
   std::int64_t step = 0;
   Eigen::VectorXd warm_start;
+  Eigen::VectorXd integrator_memory;  // `inertial`: the accelerations carried to the next step
 };
 
 class Dynamics {

@@ -98,6 +98,35 @@ Json OverlapStatistics::to_json(double radius) const {
           {"max_pairs_at_elastic_cap", max_pairs_at_cap_}};
 }
 
+Json SolverStatistics::state() const {
+  return {solves_, iterations_, iterations_max_, final_residual_, residual_max_};
+}
+
+void SolverStatistics::restore(const Json& state) {
+  solves_ = state.at(0);
+  iterations_ = state.at(1);
+  iterations_max_ = state.at(2);
+  final_residual_ = state.at(3);
+  residual_max_ = state.at(4);
+}
+
+Json OverlapStatistics::state() const {
+  // min_gap_ is +inf before the first sample: stored as null.
+  return {finite_or_null(min_gap_), closest_i_, closest_j_, deepest_overlap_, max_overlapping_pairs_,
+          samples_, samples_with_overlap_, max_pairs_at_cap_};
+}
+
+void OverlapStatistics::restore(const Json& state) {
+  min_gap_ = state.at(0).is_null() ? INFINITY : state.at(0).get<double>();
+  closest_i_ = state.at(1);
+  closest_j_ = state.at(2);
+  deepest_overlap_ = state.at(3);
+  max_overlapping_pairs_ = state.at(4);
+  samples_ = state.at(5);
+  samples_with_overlap_ = state.at(6);
+  max_pairs_at_cap_ = state.at(7);
+}
+
 double process_cpu_seconds() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);

@@ -17,6 +17,9 @@ class SolverStatistics {
  public:
   void add(const SolveReport& report);
   Json to_json() const;
+  // Exact state for checkpoints.
+  Json state() const;
+  void restore(const Json& state);
 
  private:
   std::int64_t solves_ = 0;
@@ -32,6 +35,8 @@ class OverlapStatistics {
   void add(const PairStatistics& pairs, double radius);
   Json to_json(double radius) const;
   double min_gap() const { return min_gap_; }
+  Json state() const;
+  void restore(const Json& state);
 
  private:
   double min_gap_ = INFINITY;

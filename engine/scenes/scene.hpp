@@ -34,5 +34,7 @@ const SceneEntry* find_scene(const std::string& name);
 
 // Scene runners, one per file.
 Json run_shear_scene(const Case& c, const RunContext& context);
+Json run_squeeze_scene(const Case& c, const RunContext& context);
+Json run_push_scene(const Case& c, const RunContext& context);
 
 }  // namespace froth

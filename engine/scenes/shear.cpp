@@ -1,16 +1,23 @@
 // Scene `shear`: a Lees-Edwards box of bubbles or spheres under simple shear at flow.shear_rate.
-// Physics: the case's lubrication model, far field and direct forces, all as resolved; measures the
-// particle stress every run.sample_every steps and reports the steady relative viscosity.
+// Physics: the case's lubrication model, far field and direct forces, all as resolved. It measures the
+// particle stress every run.sample_every steps, reports the steady relative viscosity, writes an H5MD
+// trajectory every output.trajectory_every steps and a checkpoint every output.checkpoint_every steps
+// (and when asked to stop), and resumes from a checkpoint of the same case bit for bit.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "engine/dynamics/dynamics.hpp"
+#include "engine/io/checkpoint.hpp"
+#include "engine/io/h5md.hpp"
 #include "engine/observables/viscosity.hpp"
 #include "engine/scenes/initial_positions.hpp"
 #include "engine/scenes/progress.hpp"
 #include "engine/scenes/result_common.hpp"
+#include "engine/scenes/run_files.hpp"
 #include "engine/scenes/scene.hpp"
+#include "engine/version.hpp"
 
 namespace froth {
 
@@ -18,8 +25,13 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
+double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+Json vector_json(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+Eigen::VectorXd vector_from_json(const Json& j) {
+  const auto values = j.get<std::vector<double>>();
+  return Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
 }
 
 ViscositySample sample_viscosity(const Dynamics& dynamics, const Case& c, double strain) {
@@ -38,83 +50,219 @@ ViscositySample sample_viscosity(const Dynamics& dynamics, const Case& c, double
   return sample;
 }
 
-std::int64_t step_count_for(const Case& c) {
-  return static_cast<std::int64_t>(std::llround(c.run.strain / (c.flow.shear_rate * c.run.dt)));
-}
+// The state a trajectory frame shows: captured before the step that measures its stress.
+struct FrameCapture {
+  std::int64_t step;
+  double time, strain, offset, tilt;
+  Positions positions, velocities;
+  std::vector<Eigen::Vector3i> images;
+  std::vector<double> shift;
+};
+
+class ShearRun {
+ public:
+  ShearRun(const Case& c, const RunContext& context) : case_(c), context_(context), result_(base_result(c)) {}
+
+  Json run() {
+    const std::optional<Checkpoint> checkpoint = checkpoint_to_resume(context_.out_dir, case_.case_id);
+    start(checkpoint);
+    const auto run_start = Clock::now();
+    const double cpu_start = process_cpu_seconds();
+    try {
+      while (dynamics_->step_count() < total_steps_ && !interrupted_) advance();
+    } catch (const SimulationFailure& failure) {
+      result_["status"] = "failed";
+      result_["reason"] = failure.what();
+    }
+    wall_seconds_ += seconds_since(run_start);
+    cpu_seconds_ += process_cpu_seconds() - cpu_start;
+    if (interrupted_) {
+      save_checkpoint();
+      return {{"status", "interrupted"}, {"case_id", case_.case_id}, {"step", dynamics_->step_count()}};
+    }
+    if (trajectory_) trajectory_->flush();
+    return finish();
+  }
+
+ private:
+  void start(const std::optional<Checkpoint>& checkpoint) {
+    const auto setup_start = Clock::now();
+    StartingPositions start = starting_positions(case_, context_.config_cache_dir);
+    setup_seconds_ = seconds_since(setup_start);
+    dynamics_.emplace(case_, LeesEdwardsBox(start.box_lengths, case_.flow.shear_rate), std::move(start.positions));
+    result_["configuration"] = start.summary;
+    result_["active_terms"] = dynamics_->active_terms();
+    total_steps_ = std::llround(case_.run.strain / (case_.flow.shear_rate * case_.run.dt));
+    if (checkpoint) resume(*checkpoint);
+    result_["resumed_from_step"] = checkpoint ? Json(checkpoint->step) : Json(nullptr);
+    open_trajectory(checkpoint.has_value());
+  }
+
+  void open_trajectory(bool append) {
+    if (case_.output.trajectory_every <= 0) return;
+    const std::size_t n = dynamics_->positions().size();
+    trajectory_.emplace(trajectory_path(context_.out_dir), n, std::vector<double>(n, case_.particles.radius),
+                        std::vector<int>(n, case_.is_bubble() ? 0 : 1), engine_version(), append);
+  }
+
+  void advance() {
+    const std::int64_t step = dynamics_->step_count();
+    const double strain = dynamics_->box().strain();
+    const bool sampling = step % case_.run.sample_every == 0;
+    const bool framing = trajectory_ && step % case_.output.trajectory_every == 0;
+    std::optional<FrameCapture> frame;
+    if (framing) frame = capture();
+    solver_.add(dynamics_->step());
+    if (sampling) record_sample(strain);
+    if (frame) write_frame(*frame);
+    const std::int64_t done = dynamics_->step_count();
+    if (case_.output.checkpoint_every > 0 && done % case_.output.checkpoint_every == 0 && done < total_steps_)
+      save_checkpoint();
+    interrupted_ = context_.stop_requested();
+  }
+
+  void record_sample(double strain) {
+    samples_.push_back(sample_viscosity(*dynamics_, case_, strain));
+    overlaps_.add(dynamics_->pair_statistics(), case_.particles.radius);
+    if (!std::isfinite(samples_.back().eta_r))
+      throw SimulationFailure("non-finite stress at strain " + std::to_string(strain));
+    if (!context_.progress) return;
+    char detail[96];
+    std::snprintf(detail, sizeof detail, "strain %.3g  eta_r %.4g", strain, samples_.back().eta_r);
+    context_.progress->update(static_cast<double>(dynamics_->step_count()) / total_steps_, detail);
+  }
+
+  FrameCapture capture() const {
+    const LeesEdwardsBox& box = dynamics_->box();
+    return {dynamics_->step_count(), dynamics_->time(), box.strain(), box.lees_edwards_offset(), box.tilt(),
+            dynamics_->positions(), {}, dynamics_->images(), dynamics_->lees_edwards_shift()};
+  }
+
+  void write_frame(FrameCapture& frame) {
+    frame.velocities = dynamics_->velocities();  // solved at the captured positions
+    const ViscositySample sample = sample_viscosity(*dynamics_, case_, frame.strain);
+    const std::vector<Mat3> particle_stress = dynamics_->particle_stress();
+    TrajectoryFrame out;
+    out.step = frame.step;
+    out.time = frame.time;
+    out.strain = frame.strain;
+    out.lees_edwards_offset = frame.offset;
+    out.tilt = frame.tilt;
+    out.box_lengths = dynamics_->box().lengths();
+    out.positions = &frame.positions;
+    out.velocities = &frame.velocities;
+    out.images = &frame.images;
+    out.lees_edwards_shift = &frame.shift;
+    out.stress = dynamics_->stress().total();
+    out.eta_r = sample.eta_r;
+    for (const auto& [name, value] : sample.parts) out.eta_r_parts.emplace_back(name, value);
+    out.particle_stress = &particle_stress;
+    trajectory_->write_frame(out);
+  }
+
+  Json statistics_state() const {
+    Json samples = Json::array();
+    for (const auto& s : samples_) samples.push_back({s.strain, s.eta_r, s.parts});
+    return {{"samples", samples},
+            {"solver", solver_.state()},
+            {"overlaps", overlaps_.state()},
+            {"wall_seconds", wall_seconds_},
+            {"cpu_seconds", cpu_seconds_}};
+  }
+
+  void save_checkpoint() {
+    const DynamicsState state = dynamics_->state();
+    Checkpoint checkpoint;
+    checkpoint.case_id = case_.case_id;
+    checkpoint.step = state.step;
+    checkpoint.time = state.time;
+    checkpoint.strain = state.strain;
+    checkpoint.lees_edwards_offset = dynamics_->box().lees_edwards_offset();
+    checkpoint.positions = state.positions;
+    checkpoint.velocities = state.velocities;
+    checkpoint.spins = state.spins;
+    checkpoint.images = state.images;
+    checkpoint.lees_edwards_shift = state.lees_edwards_shift;
+    checkpoint.warm_start = state.warm_start;
+    Json statistics = statistics_state();
+    statistics["integrator_memory"] = vector_json(state.integrator_memory);
+    checkpoint.statistics_json = statistics.dump();
+    if (trajectory_) trajectory_->flush();  // frames up to here survive with the checkpoint
+    write_checkpoint(checkpoint_path(context_.out_dir), checkpoint);
+  }
+
+  void resume(const Checkpoint& checkpoint) {
+    const Json statistics = Json::parse(checkpoint.statistics_json);
+    DynamicsState state;
+    state.positions = checkpoint.positions;
+    state.velocities = checkpoint.velocities;
+    state.spins = checkpoint.spins;
+    state.images = checkpoint.images;
+    state.lees_edwards_shift = checkpoint.lees_edwards_shift;
+    state.time = checkpoint.time;
+    state.strain = checkpoint.strain;
+    state.step = checkpoint.step;
+    state.warm_start = checkpoint.warm_start;
+    state.integrator_memory = vector_from_json(statistics.at("integrator_memory"));
+    dynamics_->restore(state);
+    for (const auto& s : statistics.at("samples"))
+      samples_.push_back({s.at(0).get<double>(), s.at(1).get<double>(), s.at(2).get<std::map<std::string, double>>()});
+    solver_.restore(statistics.at("solver"));
+    overlaps_.restore(statistics.at("overlaps"));
+    wall_seconds_ = statistics.at("wall_seconds");
+    cpu_seconds_ = statistics.at("cpu_seconds");
+  }
+
+  Json finish() {
+    const ViscosityEstimate estimate =
+        steady_state_viscosity(samples_, case_.run.steady_from, case_.run.block_strain, case_.run.strain);
+    result_["eta_r"] = finite_or_null(estimate.eta_r);
+    result_["eta_r_stderr"] = estimate.eta_r_stderr ? finite_or_null(*estimate.eta_r_stderr) : Json(nullptr);
+    Json parts = Json::object();
+    for (const auto& [name, value] : estimate.parts) parts[name] = finite_or_null(value);
+    result_["eta_r_parts"] = parts;
+    result_["blocks"] = estimate.blocks;
+    result_["samples"] = estimate.samples;
+    for (const auto& warning : estimate.warnings) result_["warnings"].push_back(warning);
+    result_["steps"] = dynamics_->step_count();
+    result_["strain"] = dynamics_->box().strain();
+    result_["min_gap"] = finite_or_null(overlaps_.min_gap());
+    result_["overlaps"] = overlaps_.to_json(case_.particles.radius);
+    result_["solver"] = solver_.to_json();
+    result_["neighbour_rebuilds"] = dynamics_->neighbour_rebuilds();
+    result_["wall_seconds"] = wall_seconds_;
+    result_["cpu_seconds"] = cpu_seconds_;
+    result_["setup_seconds"] = setup_seconds_;
+    result_["threads"] = context_.threads;
+    if (case_.run.integrator == "inertial") {
+      const double mass = case_.run.density * sphere_volume(case_.particles.radius);
+      result_["stokes_number"] = mass * case_.flow.shear_rate / (6 * pi * case_.flow.viscosity * case_.particles.radius);
+    }
+    Json series = Json::array();
+    for (const auto& sample : samples_) series.push_back({sample.strain, finite_or_null(sample.eta_r)});
+    result_["series"] = series;
+    if (result_["status"] == "ok" && !std::isfinite(estimate.eta_r)) {
+      result_["status"] = "failed";
+      result_["reason"] = "no steady samples: eta_r undefined (run.steady_from >= run.strain?)";
+    }
+    return result_;
+  }
+
+  const Case& case_;
+  const RunContext& context_;
+  Json result_;
+  std::optional<Dynamics> dynamics_;
+  std::optional<H5mdWriter> trajectory_;
+  std::int64_t total_steps_ = 0;
+  std::vector<ViscositySample> samples_;
+  SolverStatistics solver_;
+  OverlapStatistics overlaps_;
+  double setup_seconds_ = 0, wall_seconds_ = 0, cpu_seconds_ = 0;
+  bool interrupted_ = false;
+};
 
 }  // namespace
 
-Json run_shear_scene(const Case& c, const RunContext& context) {
-  Json result = base_result(c);
-  const auto setup_start = Clock::now();
-  StartingPositions start = starting_positions(c, context.config_cache_dir);
-  const double setup_seconds = seconds_since(setup_start);
-
-  const LeesEdwardsBox box(start.box_lengths, c.flow.shear_rate);
-  Dynamics dynamics(c, box, std::move(start.positions));
-  result["configuration"] = start.summary;
-  result["active_terms"] = dynamics.active_terms();
-  if (c.run.integrator == "inertial") {
-    const double mass = c.run.density * sphere_volume(c.particles.radius);
-    result["stokes_number"] = mass * c.flow.shear_rate / (6 * pi * c.flow.viscosity * c.particles.radius);
-  }
-
-  const std::int64_t steps = step_count_for(c);
-  std::vector<ViscositySample> samples;
-  SolverStatistics solver;
-  OverlapStatistics overlaps;
-  const auto run_start = Clock::now();
-  const double cpu_start = process_cpu_seconds();
-  try {
-    while (dynamics.step_count() < steps) {
-      const double strain = dynamics.box().strain();
-      const bool sampling = dynamics.step_count() % c.run.sample_every == 0;
-      solver.add(dynamics.step());
-      if (sampling) {
-        samples.push_back(sample_viscosity(dynamics, c, strain));
-        overlaps.add(dynamics.pair_statistics(), c.particles.radius);
-        if (!std::isfinite(samples.back().eta_r))
-          throw SimulationFailure("non-finite stress at strain " + std::to_string(strain));
-        if (context.progress) {
-          char detail[96];
-          std::snprintf(detail, sizeof detail, "strain %.3g  eta_r %.4g", strain, samples.back().eta_r);
-          context.progress->update(static_cast<double>(dynamics.step_count()) / steps, detail);
-        }
-      }
-    }
-  } catch (const SimulationFailure& failure) {
-    result["status"] = "failed";
-    result["reason"] = failure.what();
-  }
-  const double end_strain = dynamics.box().strain();
-  const ViscosityEstimate estimate =
-      steady_state_viscosity(samples, c.run.steady_from, c.run.block_strain, c.run.strain);
-  result["eta_r"] = finite_or_null(estimate.eta_r);
-  result["eta_r_stderr"] = estimate.eta_r_stderr ? finite_or_null(*estimate.eta_r_stderr) : Json(nullptr);
-  Json parts = Json::object();
-  for (const auto& [name, value] : estimate.parts) parts[name] = finite_or_null(value);
-  result["eta_r_parts"] = parts;
-  result["blocks"] = estimate.blocks;
-  result["samples"] = estimate.samples;
-  for (const auto& warning : estimate.warnings) result["warnings"].push_back(warning);
-  result["steps"] = dynamics.step_count();
-  result["strain"] = end_strain;
-  result["min_gap"] = finite_or_null(overlaps.min_gap());
-  result["overlaps"] = overlaps.to_json(c.particles.radius);
-  result["solver"] = solver.to_json();
-  result["neighbour_rebuilds"] = dynamics.neighbour_rebuilds();
-  result["wall_seconds"] = seconds_since(run_start);
-  result["cpu_seconds"] = process_cpu_seconds() - cpu_start;
-  result["setup_seconds"] = setup_seconds;
-  result["threads"] = context.threads;
-  Json series = Json::array();
-  for (const auto& sample : samples) series.push_back({sample.strain, finite_or_null(sample.eta_r)});
-  result["series"] = series;
-  if (result["status"] == "ok" && !std::isfinite(estimate.eta_r)) {
-    result["status"] = "failed";
-    result["reason"] = "no steady samples: eta_r undefined (run.steady_from >= run.strain?)";
-  }
-  return result;
-}
+Json run_shear_scene(const Case& c, const RunContext& context) { return ShearRun(c, context).run(); }
 
 }  // namespace froth

@@ -1,0 +1,219 @@
+// Scene `squeeze` (physics.md 10, 13): two bodies on the x axis in an open box, pushed together by
+// equal and opposite constant forces. Only the squeeze term acts (head on, nothing slides, pumps or
+// twists); the far field and direct forces are as resolved (defaults: none). The run ends at
+// scene_params.duration, else at contact (bubbles) or below scene_params.end_gap (spheres).
+//
+// Stepping is the scene's own: the gap closes like exp(-t) for spheres and ever faster for bubbles,
+// so a fixed step either wastes millions of steps far out or jumps through the last gaps. Each step
+// takes dt = min(run.dt, 2^-k run.dt) with the largest k-level at which |dh| per step stays below
+// gap_fraction_per_step of max(h, h_min) (below the floor the speed is constant); a step that moved
+// further is undone and retaken at the next level down.
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <optional>
+
+#include "engine/dynamics/dynamics.hpp"
+#include "engine/scenes/progress.hpp"
+#include "engine/scenes/result_common.hpp"
+#include "engine/scenes/scene.hpp"
+
+namespace froth {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// |dh| per step as a fraction of the (floored) gap: Euler's error in t(h) is about half of it.
+constexpr double gap_fraction_per_step = 0.002;
+constexpr std::int64_t max_squeeze_steps = 10'000'000;
+constexpr int finest_level = 60;           // dt >= 2^-60 run.dt
+constexpr std::size_t series_capacity = 4096;
+constexpr std::size_t reported_samples = 400;
+
+// A Dynamics whose time step can change: the engine's step is the case's run.dt, so a new dt is a
+// new Dynamics continuing from the old one's exact state.
+class VariableStepDynamics {
+ public:
+  VariableStepDynamics(const Case& c, Positions positions, std::vector<Vec3> forces)
+      : case_(c), forces_(std::move(forces)), dynamics_(c, LeesEdwardsBox::open(), std::move(positions)) {
+    dynamics_.set_external_forces(forces_);
+  }
+
+  SolveReport step(double dt) {
+    if (dt != case_.run.dt) {
+      const DynamicsState state = dynamics_.state();
+      case_.run.dt = dt;
+      dynamics_ = Dynamics(case_, LeesEdwardsBox::open(), state.positions);
+      dynamics_.restore(state);
+      dynamics_.set_external_forces(forces_);
+    }
+    return dynamics_.step();
+  }
+
+  DynamicsState state() const { return dynamics_.state(); }
+  void restore(const DynamicsState& state) { dynamics_.restore(state); }
+  const Dynamics& dynamics() const { return dynamics_; }
+
+ private:
+  Case case_;
+  std::vector<Vec3> forces_;
+  Dynamics dynamics_;
+};
+
+// Every step's (t, h), thinned by halves so memory stays bounded on long runs.
+class GapSeries {
+ public:
+  void add(std::int64_t step, double t, double h) {
+    if (step % stride_ != 0) return;
+    points_.push_back({t, h});
+    if (points_.size() < 2 * series_capacity) return;
+    std::vector<std::array<double, 2>> kept;
+    for (std::size_t i = 0; i < points_.size(); i += 2) kept.push_back(points_[i]);
+    points_.swap(kept);
+    stride_ *= 2;
+  }
+
+  // About `count` points evenly spread over the recorded steps, plus the last state.
+  Json to_json(std::size_t count, double t_end, double h_end) const {
+    Json out = Json::array();
+    const std::size_t every = std::max<std::size_t>(1, points_.size() / count);
+    for (std::size_t i = 0; i < points_.size(); i += every) out.push_back({points_[i][0], points_[i][1]});
+    if (points_.empty() || points_.back()[0] != t_end) out.push_back({t_end, h_end});
+    return out;
+  }
+
+ private:
+  std::vector<std::array<double, 2>> points_;
+  std::int64_t stride_ = 1;
+};
+
+double surface_gap(const Positions& x, double a) { return (x[1] - x[0]).norm() - 2 * a; }
+
+bool direct_force_on(const Case& c) {
+  return c.model.lj.has_value() || c.model.elastic.has_value() || c.model.repulsion.has_value();
+}
+
+struct SqueezeEnd {
+  std::optional<double> duration;
+  std::optional<double> end_gap;  // spheres
+  bool at_contact = false;        // bubbles without a direct force or duration
+};
+
+SqueezeEnd squeeze_end(const Case& c) {
+  SqueezeEnd end;
+  const Json& p = c.scene_params;
+  if (p.contains("duration") && !p["duration"].is_null()) {
+    end.duration = p["duration"].get<double>();
+    return end;
+  }
+  if (c.is_bubble())
+    end.at_contact = !direct_force_on(c);
+  else
+    end.end_gap = p.at("end_gap").get<double>();
+  return end;
+}
+
+// The dt level k (dt = 2^-k run.dt) at which the last rate moves the gap by at most the allowed step.
+int level_for(double rate, double floored_gap, double base_dt) {
+  if (rate <= 0) return 0;
+  const double wanted = gap_fraction_per_step * floored_gap / rate;
+  if (wanted >= base_dt) return 0;
+  return std::min(finest_level, static_cast<int>(std::ceil(std::log2(base_dt / wanted))));
+}
+
+}  // namespace
+
+Json run_squeeze_scene(const Case& c, const RunContext& context) {
+  Json result = base_result(c);
+  const double a = c.particles.radius;
+  const double force = c.scene_params.at("force").get<double>();
+  const double initial_gap = c.scene_params.at("initial_gap").get<double>();
+  const SqueezeEnd end = squeeze_end(c);
+  const double half_span = a + 0.5 * initial_gap;
+  Positions start = {Vec3(-half_span, 0, 0), Vec3(half_span, 0, 0)};
+  VariableStepDynamics stepper(c, start, {Vec3(force, 0, 0), Vec3(-force, 0, 0)});
+  result["active_terms"] = stepper.dynamics().active_terms();
+
+  GapSeries series;
+  SolverStatistics solver;
+  OverlapStatistics overlaps;
+  std::optional<double> contact_time;
+  std::string end_reason = "duration";
+  double t = 0, h = initial_gap, rate = 0, dt_min = c.run.dt, dt_max = 0;
+  std::int64_t steps = 0, retaken = 0;
+  series.add(0, t, h);
+  const auto run_start = Clock::now();
+  const double cpu_start = process_cpu_seconds();
+  try {
+    for (;;) {
+      if (end.duration && t >= *end.duration * (1 - 1e-12)) break;
+      if (end.end_gap && h < *end.end_gap) { end_reason = "end_gap"; break; }
+      if (context.stop_requested()) throw SimulationFailure("stopped by signal at t = " + std::to_string(t));
+      if (steps >= max_squeeze_steps)
+        throw SimulationFailure("more than " + std::to_string(max_squeeze_steps) +
+                                " steps before the squeeze ended (is the pair held apart? set scene_params.duration)");
+      const double floored = std::max(h, c.model.h_min);
+      int level = level_for(rate, floored, c.run.dt);
+      const DynamicsState before = stepper.state();
+      for (;;) {
+        double dt = std::ldexp(c.run.dt, -level);
+        if (end.duration) dt = std::min(dt, *end.duration - t);
+        const SolveReport report = stepper.step(dt);
+        const double h_next = surface_gap(stepper.dynamics().positions(), a);
+        const double moved = std::abs(h_next - h);
+        if (moved > 2 * gap_fraction_per_step * floored && level < finest_level) {
+          stepper.restore(before);
+          level = std::max(level + 1, level_for(moved / dt, floored, c.run.dt));
+          ++retaken;
+          continue;
+        }
+        solver.add(report);
+        overlaps.add(stepper.dynamics().pair_statistics(), a);
+        rate = moved / dt;
+        dt_min = std::min(dt_min, dt);
+        dt_max = std::max(dt_max, dt);
+        if (!contact_time && h > 0 && h_next <= 0) contact_time = t + dt * h / (h - h_next);
+        t += dt;
+        h = h_next;
+        break;
+      }
+      ++steps;
+      series.add(steps, t, h);
+      if (!std::isfinite(h)) throw SimulationFailure("non-finite gap at t = " + std::to_string(t));
+      if (end.at_contact && contact_time) { end_reason = "contact"; break; }
+      if (context.progress && steps % 1000 == 0) {
+        char detail[96];
+        std::snprintf(detail, sizeof detail, "t %.4g  h/a %.3g", t, h / a);
+        const double done = end.duration ? t / *end.duration : 1 - std::max(h, 0.0) / initial_gap;
+        context.progress->update(std::clamp(done, 0.0, 1.0), detail);
+      }
+    }
+  } catch (const SimulationFailure& failure) {
+    result["status"] = "failed";
+    result["reason"] = failure.what();
+    end_reason = "failed";
+  }
+  result["end_reason"] = end_reason;
+  result["gap_series"] = series.to_json(reported_samples, t, h);
+  result["contact_time"] = contact_time ? finite_or_null(*contact_time) : Json(nullptr);
+  result["final_gap"] = finite_or_null(h);
+  result["final_time"] = finite_or_null(t);
+  result["steps"] = steps;
+  result["stepping"] = {{"adaptive", true},
+                        {"gap_fraction_per_step", gap_fraction_per_step},
+                        {"dt_max", dt_max},
+                        {"dt_min", dt_min},
+                        {"steps_retaken", retaken}};
+  result["min_gap"] = finite_or_null(overlaps.min_gap());
+  result["overlaps"] = overlaps.to_json(a);
+  result["solver"] = solver.to_json();
+  result["wall_seconds"] = std::chrono::duration<double>(Clock::now() - run_start).count();
+  result["cpu_seconds"] = process_cpu_seconds() - cpu_start;
+  result["threads"] = context.threads;
+  return result;
+}
+
+}  // namespace froth

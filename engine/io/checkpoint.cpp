@@ -87,9 +87,7 @@ void write_vectors(hid_t file, const std::string& name, const Positions& values)
 }
 
 void write_contents(const std::string& path, const Checkpoint& c) {
-  const hdf5::PropertyList access(H5Pcreate(H5P_FILE_ACCESS), "create a file access list");
-  // File format >= 1.8 checksums HDF5's own metadata (superblock, object headers).
-  hdf5::check(H5Pset_libver_bounds(access.id(), H5F_LIBVER_V18, H5F_LIBVER_LATEST), "set format bounds");
+  const hdf5::PropertyList access = hdf5::file_access();
   const hdf5::File file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.id()),
                         "create checkpoint '" + path + "'");
   const hid_t root = file.id();
@@ -192,7 +190,8 @@ Checkpoint read_contents(hid_t file) {
 hdf5::File open_for_reading(const std::string& path) {
   if (!std::filesystem::exists(path)) throw std::runtime_error("the file does not exist");
   if (H5Fis_hdf5(path.c_str()) <= 0) throw std::runtime_error("not an HDF5 file (truncated or corrupt)");
-  const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hdf5::PropertyList access = hdf5::file_access();
+  const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, access.id());
   if (id < 0) throw std::runtime_error("HDF5 cannot open it (truncated or corrupt)");
   return hdf5::File(id, "open '" + path + "'");
 }

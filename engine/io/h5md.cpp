@@ -360,12 +360,20 @@ H5mdWriter::H5mdWriter(const std::string& path, std::size_t particle_count, cons
   state_->particle_count = particle_count;
   state_->options = options;
   const hdf5::QuietErrors quiet;
+  const hdf5::PropertyList access = hdf5::file_access();
   if (append && std::filesystem::exists(path)) {
-    state_->file = hdf5::File(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), "open trajectory '" + path + "'");
-    state_->open_existing(path);
-    return;
+    const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDWR, access.id());
+    if (id >= 0) {
+      state_->file = hdf5::File(id, "open trajectory '" + path + "'");
+      state_->open_existing(path);
+      return;
+    }
+    // A run killed in the middle of a write can leave a file HDF5 cannot open; keep it for
+    // inspection and start a new trajectory at the resumed step rather than failing the restart.
+    set_aside_path_ = path + ".unreadable";
+    std::filesystem::rename(path, *set_aside_path_);
   }
-  state_->file = hdf5::File(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
+  state_->file = hdf5::File(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.id()),
                             "create trajectory '" + path + "'");
   state_->create_layout(radius, species, creator_version);
 }

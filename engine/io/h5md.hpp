@@ -40,6 +40,7 @@
 // same velocities/images/shift/particle_stress/observable names, or write_frame throws.
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -77,8 +78,9 @@ struct H5mdOptions {
 class H5mdWriter {
  public:
   // Creates `path` (replacing it) or, with `append`, reopens it to continue after a restart (creating
-  // it if missing). Appending checks the particle count; frames whose step is >= the first new
-  // frame's step (written after the checkpoint the run resumed from) are dropped before it is written.
+  // it if missing, setting an unreadable one aside). Appending checks the particle count; frames whose
+  // step is >= the first new frame's step (written after the checkpoint the run resumed from) are
+  // dropped before it is written.
   H5mdWriter(const std::string& path, std::size_t particle_count, const std::vector<double>& radius,
              const std::vector<int>& species, const std::string& creator_version, bool append,
              const H5mdOptions& options = {});
@@ -93,10 +95,14 @@ class H5mdWriter {
   void flush();
   // Frames currently in the file.
   std::size_t frame_count() const;
+  // Set when appending found a file HDF5 could not open (a run killed mid-write): it was renamed to
+  // this path and a new trajectory started, which the caller should report as a warning.
+  const std::optional<std::string>& set_aside_path() const { return set_aside_path_; }
 
  private:
   struct State;
   std::unique_ptr<State> state_;
+  std::optional<std::string> set_aside_path_;
 };
 
 }  // namespace froth

@@ -33,6 +33,13 @@ Dataset open_dataset(hid_t location, const std::string& name) {
   return Dataset(H5Dopen2(location, name.c_str(), H5P_DEFAULT), "open dataset '" + name + "'");
 }
 
+PropertyList file_access() {
+  PropertyList access(H5Pcreate(H5P_FILE_ACCESS), "create a file access list");
+  check(H5Pset_libver_bounds(access.id(), H5F_LIBVER_V18, H5F_LIBVER_LATEST), "set the file format bounds");
+  check(H5Pset_file_locking(access.id(), true, true), "set file locking");
+  return access;
+}
+
 Datatype variable_string_type() {
   Datatype type(H5Tcopy(H5T_C_S1), "copy the string type");
   check(H5Tset_size(type.id(), H5T_VARIABLE), "make a variable-length string type");

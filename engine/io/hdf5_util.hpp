@@ -17,6 +17,10 @@ Group create_group(hid_t location, const std::string& name);
 Group open_or_create_group(hid_t location, const std::string& name);
 Dataset open_dataset(hid_t location, const std::string& name);
 
+// File access for froth's files: HDF5 1.8+ format (checksummed metadata, readable by h5py), and file
+// locking that is skipped where the file system does not support it (NFS, Lustre on clusters).
+PropertyList file_access();
+
 // Variable-length UTF-8 strings: h5py reads them as str.
 Datatype variable_string_type();
 

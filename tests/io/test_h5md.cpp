@@ -38,7 +38,7 @@ struct MovingSystem {
   Positions positions, velocities, unwrapped;
   std::vector<Eigen::Vector3i> images = std::vector<Eigen::Vector3i>(count, Eigen::Vector3i::Zero());
   std::vector<double> shifts = std::vector<double>(count, 0.0);
-  std::vector<Mat3> particle_stress = std::vector<Mat3>(count);
+  std::vector<Mat3> particle_stress = std::vector<Mat3>(count, Mat3::Identity());
   std::vector<double> q6 = std::vector<double>(count);
   std::mt19937 rng{12345};
 
@@ -197,6 +197,27 @@ TEST(H5md, AppendingToAMissingFileCreatesIt) {
     writer.write_frame(system.frame(3, 0.3));
   }
   EXPECT_EQ(steps_of(path, "particles/all/position"), std::vector<std::int64_t>{3});
+  fs::remove_all(dir);
+}
+
+TEST(H5md, AppendingToAnUnreadableFileSetsItAsideAndStartsAgain) {
+  const fs::path dir = fresh_directory("append_unreadable");
+  const std::string path = (dir / "trajectory.h5").string();
+  MovingSystem system;
+  {
+    H5mdWriter writer(path, MovingSystem::count, radii, species, "v", false);
+    for (int frame = 0; frame < 3; ++frame) writer.write_frame(system.frame(frame, frame));
+  }
+  fs::resize_file(path, fs::file_size(path) / 2);  // as if killed while writing
+  {
+    H5mdWriter writer(path, MovingSystem::count, radii, species, "v", true);
+    ASSERT_TRUE(writer.set_aside_path().has_value());
+    EXPECT_TRUE(fs::exists(*writer.set_aside_path()));
+    writer.write_frame(system.frame(2, 2));
+  }
+  EXPECT_EQ(steps_of(path, "particles/all/position"), std::vector<std::int64_t>{2});
+  H5mdWriter healthy(path, MovingSystem::count, radii, species, "v", true);
+  EXPECT_FALSE(healthy.set_aside_path().has_value());
   fs::remove_all(dir);
 }
 

@@ -1,5 +1,9 @@
 #include "sweep/progress.hpp"
 
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -33,6 +37,17 @@ std::optional<double> eta_seconds(const db::CampaignSummary& summary, std::optio
   return remaining / std::max(1, workers.value_or(summary.run_workers.value_or(1)));
 }
 
+// Whether an unfinished run's driver still lives (known only on its own host).
+std::string run_state(const db::CampaignSummary& summary) {
+  if (summary.run_finished_at) return "finished";
+  char host[256] = {};
+  if (summary.run_pid && summary.run_host && ::gethostname(host, sizeof host - 1) == 0 && *summary.run_host == host)
+    return ::kill(static_cast<pid_t>(*summary.run_pid), 0) == 0 || errno == EPERM
+               ? "in progress"
+               : "interrupted (run the same froth sweep to resume)";
+  return "in progress or interrupted";
+}
+
 }  // namespace
 
 std::string status_line(const db::CampaignSummary& summary, double now, std::optional<int> workers) {
@@ -53,7 +68,7 @@ std::string status_report(const db::CampaignSummary& summary, double now) {
   if (!summary.description.empty()) report << ": " << summary.description;
   report << "\n  " << status_line(summary, now, std::nullopt) << "\n";
   if (summary.run_started_at) {
-    report << "  last run: " << (summary.run_finished_at ? "finished" : "in progress or interrupted");
+    report << "  last run: " << run_state(summary);
     if (summary.run_workers) report << ", " << *summary.run_workers << " workers";
     if (summary.run_host) report << " on " << *summary.run_host;
     if (summary.run_pid) report << " (pid " << *summary.run_pid << ")";

@@ -184,17 +184,19 @@ TEST(Driver, StatusShowsACampaignRunByAnotherProcess) {
   const pid_t driver = spawn_froth({"sweep", file.string(), "--db", scratch.db().string(), "--worker", worker.string(),
                                     "--workers", "1", "--threads", "1"},
                                    scratch.dir / "sweep.log");
-  bool saw_running = false;
+  bool saw_running = false, saw_in_progress = false;
   const auto deadline = std::chrono::steady_clock::now() + 20s;
   while (!saw_running && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(50ms);
     if (!fs::exists(scratch.db())) continue;
     const Output status = run_froth("status watched --db " + scratch.db().string());
     saw_running = status.code == 0 && status.text.find("1 running") != std::string::npos;
+    saw_in_progress = saw_in_progress || status.text.find("last run: in progress") != std::string::npos;
   }
   int exit_status = 0;
   ::waitpid(driver, &exit_status, 0);
   EXPECT_TRUE(saw_running);
+  EXPECT_TRUE(saw_in_progress);
   EXPECT_TRUE(WIFEXITED(exit_status) && WEXITSTATUS(exit_status) == 0);
   const Output final_status = run_froth("status --db " + scratch.db().string());
   EXPECT_NE(final_status.text.find("4 done, 0 failed, 0 running, 0 queued of 4"), std::string::npos) << final_status.text;
@@ -228,4 +230,31 @@ TEST(Driver, QueryIsReadOnly) {
   const Output json = run_froth("query --format json --db " + scratch.db().string() +
                             " \"SELECT count(*) AS n, NULL AS missing FROM results\"");
   EXPECT_EQ(froth::db::Json::parse(json.text), froth::db::Json::parse(R"([{"n": 2, "missing": null}])"));
+}
+
+TEST(Driver, TimedOutCaseIsACrashAndSigtermRequeuesRunningCases) {
+  const Scratch scratch("timeout");
+  const auto worker = scratch.write("worker.sh", fake_worker("ok", 3.0), true);
+  const auto file = scratch.write("c.json", campaign("slow", "0.1"));
+  const Output run = run_froth("sweep " + sweep_arguments(scratch, file, worker) + " --case-timeout 0.3 --retries 1");
+  EXPECT_EQ(run.code, 1) << run.text;
+  EXPECT_EQ(count(scratch.db(), "SELECT count(*) FROM cases WHERE status = 'failed' AND attempts = 2 AND "
+                                "exit_status LIKE 'timeout%'"), 1);
+
+  const auto file2 = scratch.write("c2.json", campaign("stopped", "0.2, 0.3"));
+  const pid_t driver = spawn_froth({"sweep", file2.string(), "--db", scratch.db().string(), "--worker", worker.string(),
+                                    "--workers", "2", "--threads", "1"},
+                                   scratch.dir / "stopped.log");
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  while (count_when_ready(scratch.db(), "SELECT count(*) FROM cases WHERE status = 'running'") < 2 &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(50ms);
+  ::kill(driver, SIGTERM);
+  int status = 0;
+  ::waitpid(driver, &status, 0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 130);
+  EXPECT_EQ(count(scratch.db(), "SELECT count(*) FROM cases WHERE status = 'running'"), 0);
+  EXPECT_EQ(count(scratch.db(), "SELECT count(*) FROM cases WHERE status = 'queued'"), 2);
+  const Output status_text = run_froth("status stopped --db " + scratch.db().string());
+  EXPECT_NE(status_text.text.find("interrupted"), std::string::npos) << status_text.text;
 }

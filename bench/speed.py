@@ -1,0 +1,135 @@
+#!/usr/bin/python3
+"""Speed benchmark (issue 7): froth vs stock LAMMPS, and froth's cost scaling with N.
+
+Part 1, comparison at phi = 0.3, dt = 0.001, one thread each, spheres with the `lammps` lubrication
+model, rigid far field and the yukawa/colloid repulsion (as bench/lammps/crosscheck.py):
+  froth euler, froth midpoint, froth inertial (density 1), LAMMPS lubricateU, LAMMPS lubricate.
+Each runs a fraction of a strain unit (slow codes less); prints time per strain unit, the ratio to
+froth euler, and eta_r with its block standard error (start-up dominated at such short strains: the
+cross-check is the place for the physics comparison).
+Part 2, froth only (euler): N = 1000, 8000, 27000 (and 64000 with --big) for a fixed step count,
+wall time per step, the cost exponent d log t / d log N, and peak memory (/usr/bin/time -v max RSS).
+
+Usage: /usr/bin/python3 bench/speed.py [--froth build-bench/froth] [--counts 1000 8000]
+                                       [--scaling 1000 8000 27000] [--big] [--skip-compare] [--skip-scaling]
+"""
+import argparse
+import json
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import benchlib as b  # noqa: E402
+
+PHI = 0.3
+DT = 0.001
+BLOCKS = 4
+
+
+def steps_for(count, base_steps, minimum):
+    """Fewer steps for larger N so every run stays within minutes."""
+    return max(minimum, int(round(base_steps * 1000.0 / count / b.SAMPLE_EVERY)) * b.SAMPLE_EVERY)
+
+
+def compare(froth, counts, work, froth_steps, lammps_u_steps, explicit_steps):
+    rows = []
+    for count in counts:
+        config = os.path.join(work, "config_N%d.h5" % count)
+        positions, box, radius = b.make_configuration(froth, PHI, count, 1, config)
+        runs = []
+        for integrator in ("euler", "midpoint", "inertial"):
+            steps = steps_for(count, explicit_steps if integrator == "inertial" else froth_steps, 40)
+            case = b.froth_case(config, DT, steps * DT, integrator, BLOCKS)
+            r = b.run_froth(froth, case, os.path.join(work, "N%d_froth_%s" % (count, integrator)))
+            r["code"] = "froth " + integrator
+            runs.append(r)
+        for style, base in (("lubricateU", lammps_u_steps), ("lubricate", explicit_steps)):
+            steps = steps_for(count, base, 40)
+            runs.append(b.run_lammps(style, positions, box, radius, DT, steps * DT, BLOCKS,
+                                     os.path.join(work, "N%d_lammps_%s" % (count, style))))
+        reference = b.cost_seconds(runs[0]) / runs[0]["steps"]
+        for r in runs:
+            per_step = b.cost_seconds(r) / r["steps"]
+            rows.append({"N": count, "code": r["code"], "steps": r["steps"], "seconds_per_step": per_step,
+                         "seconds_per_strain": per_step / DT, "ratio_to_froth_euler": per_step / reference,
+                         "wall_seconds_per_step": r["wall_seconds"] / r["steps"],
+                         "eta_r": r["eta_r"], "eta_r_stderr": r["eta_r_stderr"]})
+    print("\nComparison: phi %g, dt %g, one thread each; CPU seconds of the stepping loop (shared machine);"
+          " ratio = time per strain / froth euler's" % (PHI, DT))
+    header = "%6s %-18s %6s %12s %12s %8s  %s" % ("N", "code", "steps", "s/step", "s/strain", "ratio",
+                                                 "eta_r +- stderr (start-up)")
+    print(header)
+    print("-" * len(header))
+    for r in rows:
+        print("%6d %-18s %6d %12.4g %12.4g %8.2f  %s" % (r["N"], r["code"], r["steps"], r["seconds_per_step"],
+                                                       r["seconds_per_strain"], r["ratio_to_froth_euler"],
+                                                       b.eta_text(r["eta_r"], r["eta_r_stderr"])))
+    return rows
+
+
+def scaling(froth, counts, work, steps):
+    rows = []
+    for count in counts:
+        config = os.path.join(work, "config_N%d.h5" % count)
+        b.make_configuration(froth, PHI, count, 1, config)
+        case = b.froth_case(config, DT, steps * DT, "euler", 2)
+        r = b.run_froth(froth, case, os.path.join(work, "scaling_N%d" % count), measure_memory=True)
+        solver = r.get("solver", {})
+        rows.append({"N": count, "steps": r["steps"], "seconds_per_step": b.cost_seconds(r) / r["steps"],
+                     "wall_seconds_per_step": r["wall_seconds"] / r["steps"],
+                     "max_rss_kb": r["max_rss_kb"], "solver": solver})
+    print("\nfroth scaling: euler, phi %g, dt %g, %d steps, one thread, CPU seconds" % (PHI, DT, steps))
+    header = "%7s %12s %14s %12s %14s %10s" % ("N", "s/step", "us/step/part", "max RSS MB", "kB/particle",
+                                              "exponent")
+    print(header)
+    print("-" * len(header))
+    for i, r in enumerate(rows):
+        exponent = ""
+        if i > 0:
+            prev = rows[i - 1]
+            exponent = "%.2f" % (math.log(r["seconds_per_step"] / prev["seconds_per_step"]) /
+                                 math.log(r["N"] / prev["N"]))
+        r["exponent_from_previous"] = exponent
+        print("%7d %12.4g %14.4g %12.1f %14.3f %10s" % (r["N"], r["seconds_per_step"],
+                                                       1e6 * r["seconds_per_step"] / r["N"],
+                                                       r["max_rss_kb"] / 1024.0, r["max_rss_kb"] / r["N"], exponent))
+    if len(rows) >= 2:
+        first, last = rows[0], rows[-1]
+        overall = math.log(last["seconds_per_step"] / first["seconds_per_step"]) / math.log(last["N"] / first["N"])
+        marginal = (last["max_rss_kb"] - first["max_rss_kb"]) / (last["N"] - first["N"])
+        print("cost exponent %d..%d: %.2f; marginal memory %.3f kB/particle" % (first["N"], last["N"], overall,
+                                                                             marginal))
+    return rows
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--froth", default=b.DEFAULT_FROTH)
+    p.add_argument("--work", default="/tmp/froth-speed")
+    p.add_argument("--counts", type=int, nargs="+", default=[1000, 8000])
+    p.add_argument("--scaling", type=int, nargs="+", default=[1000, 8000, 27000])
+    p.add_argument("--big", action="store_true", help="add N = 64000 to the scaling run")
+    p.add_argument("--froth-steps", type=int, default=200, help="inertialess froth steps at N = 1000")
+    p.add_argument("--lammps-u-steps", type=int, default=60, help="lubricateU steps at N = 1000")
+    p.add_argument("--explicit-steps", type=int, default=400, help="inertial/lubricate steps at N = 1000")
+    p.add_argument("--scaling-steps", type=int, default=40)
+    p.add_argument("--skip-compare", action="store_true")
+    p.add_argument("--skip-scaling", action="store_true")
+    args = p.parse_args()
+    froth = os.path.abspath(args.froth)
+    os.makedirs(args.work, exist_ok=True)
+    report = {"args": vars(args)}
+    if not args.skip_compare:
+        report["comparison"] = compare(froth, args.counts, args.work, args.froth_steps, args.lammps_u_steps,
+                                       args.explicit_steps)
+    if not args.skip_scaling:
+        counts = args.scaling + ([64000] if args.big and 64000 not in args.scaling else [])
+        report["scaling"] = scaling(froth, counts, args.work, args.scaling_steps)
+    with open(os.path.join(args.work, "speed.json"), "w") as f:
+        json.dump(report, f, indent=1, default=float)
+    print("details: %s" % os.path.join(args.work, "speed.json"))
+
+
+if __name__ == "__main__":
+    main()

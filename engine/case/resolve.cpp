@@ -407,7 +407,9 @@ Json optional_duration(const Section& s, const Json& fallback) {
 Json resolve_scene_params(const Json* user, const Context& c) {
   const Json& d = c.defaults["scene_params"];
   if (c.scene == "shear") {
-    const Section s(user, "scene_params", {});
+    const Section s(user, "scene_params", {});  // checks the type
+    if (user != nullptr && user->is_object() && !user->empty())
+      fail("scene_params." + user->begin().key(), "unknown key (scene shear takes no scene_params)");
     return Json::object();
   }
   if (c.scene == "push") {

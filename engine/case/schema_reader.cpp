@@ -88,13 +88,14 @@ Section::Section(const Json* user, std::string path, std::vector<std::string> ac
     : user_(user != nullptr && !user->is_null() ? user : nullptr), path_(std::move(path)) {
   if (user_ == nullptr) return;
   if (!user_->is_object()) fail(path_, "must be an object", *user_);
+  if (accepted.empty()) return;  // the caller says what it takes instead
   for (const auto& [key, value] : user_->items()) {
     bool known = false;
     for (const auto& a : accepted) known = known || a == key;
     if (known) continue;
     std::string list;
     for (const auto& a : accepted) list += (list.empty() ? "" : ", ") + a;
-    fail(this->path(key), list.empty() ? "unknown key (this takes no keys)" : "unknown key (accepted: " + list + ")");
+    fail(this->path(key), "unknown key (accepted: " + list + ")");
   }
 }
 

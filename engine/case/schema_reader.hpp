@@ -34,7 +34,8 @@ void require_below(double value, double bound, const std::string& path, const st
 // and gives each key's user value or the default.
 class Section {
  public:
-  // `user` null or absent: nothing set. Throws unless it is an object with accepted keys only.
+  // `user` null or absent: nothing set. Throws unless it is an object with accepted keys only
+  // (an empty `accepted` checks the type alone, for a caller with its own message).
   Section(const Json* user, std::string path, std::vector<std::string> accepted);
 
   bool has(const std::string& key) const;

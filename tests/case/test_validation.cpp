@@ -55,7 +55,7 @@ TEST(CaseValidation, UnknownKeysEverywhere) {
   expect_error(with(bubbles(), "/run/steps", 1), "run.steps", "unknown key");
   expect_error(with(bubbles(), "/solver/method", 1), "solver.method", "unknown key");
   expect_error(with(bubbles(), "/output/every", 1), "output.every", "unknown key");
-  expect_error(with(bubbles(), "/scene_params/force", 1), "scene_params.force", "unknown key");
+  expect_error(with(bubbles(), "/scene_params/force", 1), "scene_params.force", "unknown key (scene shear takes no scene_params)");
   const Json push = {{"scene", "push"}, {"particles", {{"kind", "bubble"}}}, {"scene_params", {{"gap", 1}}}};
   expect_error(push, "scene_params.gap", "unknown key (accepted: force, duration)");
 }

@@ -8,7 +8,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <optional>
 
 #include "engine/case/presets.hpp"
 #include "engine/dynamics/dynamics.hpp"
@@ -213,8 +212,8 @@ Json run_push_scene(const Case& c, const RunContext& context) {
   const double d = 2 * c.particles.radius;
   const double force = c.scene_params.at("force").get<double>();
   const Json& duration_value = c.scene_params.at("duration");
-  const std::optional<double> duration =
-      duration_value.is_null() ? std::nullopt : std::optional<double>(duration_value.get<double>());
+  const bool has_duration = !duration_value.is_null();
+  const double duration = has_duration ? duration_value.get<double>() : INFINITY;
   const Vec3 lengths(c.particles.box_lengths[0], c.particles.box_lengths[1], c.particles.box_lengths[2]);
   Dynamics dynamics(c, LeesEdwardsBox(lengths, 0.0), push_start_positions(c));
   std::vector<Vec3> forces(push_positions_in_diameters.size(), Vec3::Zero());
@@ -231,9 +230,9 @@ Json run_push_scene(const Case& c, const RunContext& context) {
   const auto run_start = Clock::now();
   const double cpu_start = process_cpu_seconds();
   const std::int64_t duration_steps =
-      duration ? static_cast<std::int64_t>(std::ceil(*duration / c.run.dt - 1e-9)) : max_push_steps;
+      has_duration ? static_cast<std::int64_t>(std::ceil(duration / c.run.dt - 1e-9)) : max_push_steps;
   try {
-    while (dynamics.step_count() < duration_steps && !(duration == std::nullopt && geometry.passed_through)) {
+    while (dynamics.step_count() < duration_steps && !(!has_duration && geometry.passed_through)) {
       if (context.stop_requested()) throw SimulationFailure("stopped by signal at t = " + std::to_string(dynamics.time()));
       if (dynamics.step_count() >= max_push_steps)
         throw SimulationFailure("the pushed bubbles did not pass the gate in " + std::to_string(max_push_steps) +
@@ -245,7 +244,7 @@ Json run_push_scene(const Case& c, const RunContext& context) {
       if (context.progress && dynamics.step_count() % 1000 == 0) {
         char detail[96];
         std::snprintf(detail, sizeof detail, "t %.4g", dynamics.time());
-        const double done = duration ? dynamics.time() / *duration : 0.0;
+        const double done = has_duration ? dynamics.time() / duration : 0.0;
         context.progress->update(std::clamp(done, 0.0, 1.0), detail);
       }
     }

@@ -13,9 +13,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <optional>
 
 #include "engine/dynamics/dynamics.hpp"
+#include "engine/interactions/direct_force.hpp"
+#include "engine/interactions/far_field.hpp"
+#include "engine/interactions/lubrication.hpp"
 #include "engine/scenes/progress.hpp"
 #include "engine/scenes/result_common.hpp"
 #include "engine/scenes/scene.hpp"
@@ -33,16 +37,29 @@ constexpr int finest_level = 60;           // dt >= 2^-60 run.dt
 constexpr std::size_t series_capacity = 4096;
 constexpr std::size_t reported_samples = 400;
 
-// A Dynamics whose time step can change: the engine's step is the case's run.dt, so a new dt is a
-// new Dynamics continuing from the old one's exact state.
-class VariableStepDynamics {
+// How the gap advances by one step of dt; restore() undoes steps since save().
+class GapStepper {
  public:
-  VariableStepDynamics(const Case& c, Positions positions, std::vector<Vec3> forces)
+  virtual ~GapStepper() = default;
+  virtual SolveReport step(double dt) = 0;
+  virtual double gap() const = 0;
+  virtual void save() = 0;
+  virtual void restore() = 0;
+  virtual const PairStatistics& pair_statistics() const = 0;
+  virtual Json active_terms() const = 0;
+};
+
+// The engine's FLD step. Its time step is the case's run.dt, so a new dt is a new Dynamics continuing
+// from the old one's exact state.
+class DynamicsGapStepper final : public GapStepper {
+ public:
+  DynamicsGapStepper(const Case& c, Positions positions, std::vector<Vec3> forces)
       : case_(c), forces_(std::move(forces)), dynamics_(c, LeesEdwardsBox::open(), std::move(positions)) {
     dynamics_.set_external_forces(forces_);
+    saved_ = dynamics_.state();
   }
 
-  SolveReport step(double dt) {
+  SolveReport step(double dt) override {
     if (dt != case_.run.dt) {
       const DynamicsState state = dynamics_.state();
       case_.run.dt = dt;
@@ -52,16 +69,97 @@ class VariableStepDynamics {
     }
     return dynamics_.step();
   }
-
-  DynamicsState state() const { return dynamics_.state(); }
-  void restore(const DynamicsState& state) { dynamics_.restore(state); }
-  const Dynamics& dynamics() const { return dynamics_; }
+  double gap() const override {
+    const Positions& x = dynamics_.positions();
+    return (x[1] - x[0]).norm() - 2 * case_.particles.radius;
+  }
+  void save() override { saved_ = dynamics_.state(); }
+  void restore() override { dynamics_.restore(saved_); }
+  const PairStatistics& pair_statistics() const override { return dynamics_.pair_statistics(); }
+  Json active_terms() const override {
+    Json terms = dynamics_.active_terms();
+    terms["integration"] = "dynamics";
+    return terms;
+  }
 
  private:
   Case case_;
   std::vector<Vec3> forces_;
   Dynamics dynamics_;
+  DynamicsState saved_;
 };
+
+// Without a far field the FLD system of an isolated pair is singular (its centre of mass moves
+// freely, and the block-Jacobi preconditioner cannot invert a bubble's rank-one diagonal block), so
+// the engine's solver refuses it. Head on, the problem is one equation: the relative force balance
+// 2 (f - F_direct) = (2 a_sq + R0) (-dh/dt), stepped with Euler like the engine.
+class PairGapStepper final : public GapStepper {
+ public:
+  PairGapStepper(const Case& c, double initial_gap, double force)
+      : case_(c), force_(force), gap_(initial_gap), saved_gap_(initial_gap),
+        lubrication_(make_lubrication_model(c)), direct_(make_direct_forces(c)),
+        drag_(far_field_coefficients(c.model.far_field, c.particles.radius, c.flow.viscosity, c.particles.phi).drag) {
+    note_statistics();
+  }
+
+  SolveReport step(double dt) override {
+    const double a = case_.particles.radius;
+    const double r = 2 * a + gap_;
+    const double floored = floored_gap(r, a, case_.model.h_min, case_.model.gap_floor);
+    double direct = 0;
+    for (const auto& law : direct_)
+      if (r < law->cutoff()) direct += law->normal_force(r);
+    const double resistance = 2 * lubrication_->coefficients(r, floored).squeeze + drag_;
+    gap_ -= dt * 2 * (force_ - direct) / resistance;
+    note_statistics();
+    SolveReport report;
+    report.converged = std::isfinite(gap_) && resistance > 0;
+    report.finite = std::isfinite(gap_);
+    if (!report.converged) throw SimulationFailure("squeeze pair resistance " + std::to_string(resistance) + " is not positive");
+    return report;
+  }
+  double gap() const override { return gap_; }
+  void save() override { saved_gap_ = gap_; }
+  void restore() override {
+    gap_ = saved_gap_;
+    note_statistics();
+  }
+  const PairStatistics& pair_statistics() const override { return statistics_; }
+  Json active_terms() const override {
+    Json terms = {{"lubrication", lubrication_->name()}, {"far_field", case_.model.far_field},
+                  {"integration", "pair"}, {"lj", false}, {"elastic", false}, {"repulsion", false}};
+    for (const auto& law : direct_) terms[law->name()] = true;
+    return terms;
+  }
+
+ private:
+  void note_statistics() {
+    const double a = case_.particles.radius;
+    const double r = 2 * a + gap_;
+    statistics_ = PairStatistics{};
+    statistics_.min_centre_distance = r;
+    statistics_.closest_i = 0;
+    statistics_.closest_j = 1;
+    statistics_.overlapping_pairs = r < 2 * a ? 1 : 0;
+    statistics_.deepest_overlap = std::max(0.0, 2 * a - r);
+    for (const auto& law : direct_)
+      if (law->at_cap(r)) statistics_.pairs_at_cap = 1;
+  }
+
+  const Case& case_;
+  double force_, gap_, saved_gap_;
+  std::unique_ptr<LubricationModel> lubrication_;
+  std::vector<std::unique_ptr<DirectForceLaw>> direct_;
+  double drag_;
+  PairStatistics statistics_;
+};
+
+std::unique_ptr<GapStepper> make_gap_stepper(const Case& c, double initial_gap, double force) {
+  if (c.model.far_field == "none") return std::make_unique<PairGapStepper>(c, initial_gap, force);
+  const double half_span = c.particles.radius + 0.5 * initial_gap;
+  return std::make_unique<DynamicsGapStepper>(c, Positions{Vec3(-half_span, 0, 0), Vec3(half_span, 0, 0)},
+                                              std::vector<Vec3>{Vec3(force, 0, 0), Vec3(-force, 0, 0)});
+}
 
 // Every step's (t, h), thinned by halves so memory stays bounded on long runs.
 class GapSeries {
@@ -89,8 +187,6 @@ class GapSeries {
   std::vector<std::array<double, 2>> points_;
   std::int64_t stride_ = 1;
 };
-
-double surface_gap(const Positions& x, double a) { return (x[1] - x[0]).norm() - 2 * a; }
 
 bool direct_force_on(const Case& c) {
   return c.model.lj.has_value() || c.model.elastic.has_value() || c.model.repulsion.has_value();
@@ -132,10 +228,8 @@ Json run_squeeze_scene(const Case& c, const RunContext& context) {
   const double force = c.scene_params.at("force").get<double>();
   const double initial_gap = c.scene_params.at("initial_gap").get<double>();
   const SqueezeEnd end = squeeze_end(c);
-  const double half_span = a + 0.5 * initial_gap;
-  Positions start = {Vec3(-half_span, 0, 0), Vec3(half_span, 0, 0)};
-  VariableStepDynamics stepper(c, start, {Vec3(force, 0, 0), Vec3(-force, 0, 0)});
-  result["active_terms"] = stepper.dynamics().active_terms();
+  const std::unique_ptr<GapStepper> stepper = make_gap_stepper(c, initial_gap, force);
+  result["active_terms"] = stepper->active_terms();
 
   GapSeries series;
   SolverStatistics solver;
@@ -157,21 +251,21 @@ Json run_squeeze_scene(const Case& c, const RunContext& context) {
                                 " steps before the squeeze ended (is the pair held apart? set scene_params.duration)");
       const double floored = std::max(h, c.model.h_min);
       int level = level_for(rate, floored, c.run.dt);
-      const DynamicsState before = stepper.state();
+      stepper->save();
       for (;;) {
         double dt = std::ldexp(c.run.dt, -level);
         if (end.duration) dt = std::min(dt, *end.duration - t);
-        const SolveReport report = stepper.step(dt);
-        const double h_next = surface_gap(stepper.dynamics().positions(), a);
+        const SolveReport report = stepper->step(dt);
+        const double h_next = stepper->gap();
         const double moved = std::abs(h_next - h);
         if (moved > 2 * gap_fraction_per_step * floored && level < finest_level) {
-          stepper.restore(before);
+          stepper->restore();
           level = std::max(level + 1, level_for(moved / dt, floored, c.run.dt));
           ++retaken;
           continue;
         }
         solver.add(report);
-        overlaps.add(stepper.dynamics().pair_statistics(), a);
+        overlaps.add(stepper->pair_statistics(), a);
         rate = moved / dt;
         dt_min = std::min(dt_min, dt);
         dt_max = std::max(dt_max, dt);

@@ -142,7 +142,10 @@ def lammps_input(style, dt, steps, box, dump_every):
         # lubricateU must come last: it solves for the velocities that balance every other force.
         pair = "%s lubricateU %g 1 %.17g %.17g %g 1 1" % (yukawa, VISCOSITY, cutinner, cutoff, SHEAR_RATE)
         integrate = "fix integrate all nve/noforce"
-        velocities = ""
+        # nve/noforce moves step 1 with the velocities read in: without the imposed flow every particle
+        # misses one step of affine motion while the box tilts, shifting each image pair across y by
+        # gdot L_y dt in x for the whole run (found by lammps/trajectory_divergence.py).
+        velocities = "velocity all ramp vx 0.0 %.17g y 0.0 %.17g sum no units box" % (SHEAR_RATE * box[1], box[1])
     elif style == "lubricate":
         pair = "%s lubricate %g 1 1 %.17g %.17g 1 1" % (yukawa, VISCOSITY, cutinner, cutoff)
         integrate = "fix integrate all nve/sphere"
@@ -246,6 +249,17 @@ def steady_state_viscosity(samples, steady_from, block_strain, end_strain):
     stderr = float(np.std(means, ddof=1) / math.sqrt(len(means))) if len(means) >= 2 else None
     return {"eta_r": float(np.mean([v for _, v in steady])), "eta_r_stderr": stderr, "blocks": len(means),
             "samples": len(steady)}
+
+
+def paired_difference(froth_out_dir, lammps_dir, dt, steady_from, block_strain, end_strain):
+    """froth - LAMMPS sample by sample (same steps), block-averaged like eta_r. Both codes follow nearly
+    the same trajectory, so this is a far sharper test than comparing the two block errors."""
+    with open(os.path.join(froth_out_dir, "result.json")) as f:
+        froth = {int(round(s / (dt * SHEAR_RATE))): v for s, v in json.load(f)["series"]}
+    lammps = {int(round(s / (dt * SHEAR_RATE))): v
+              for s, v in read_stress_samples(os.path.join(lammps_dir, "stress.txt"), dt)}
+    diffs = [(k * dt * SHEAR_RATE, froth[k] - lammps[k]) for k in sorted(lammps) if k in froth and froth[k] is not None]
+    return steady_state_viscosity(diffs, steady_from, block_strain, end_strain)
 
 
 def read_dump_frames(path):

@@ -53,11 +53,16 @@ def main():
         l = b.run_lammps(style, positions, box, radius, args.dt, args.strain, args.blocks,
                          os.path.join(work, "lammps_" + style), density=args.density)
         diff, combined, within = b.agreement(f, l)
+        steady_from = 0.2 * args.strain
+        paired = b.paired_difference(os.path.join(work, "froth_" + integrator, "out"),
+                                     os.path.join(work, "lammps_" + style), args.dt, steady_from,
+                                     (args.strain - steady_from) / args.blocks, args.strain)
         rows.append((f, b.froth_overlap_text(f)))
         rows.append((l, b.lammps_overlap_text(l)))
         summary["pairs"].append({"froth": {k: f.get(k) for k in ("eta_r", "eta_r_stderr", "wall_seconds", "steps",
                                                                "overlaps", "eta_r_parts", "solver", "cpu_seconds")},
                                  "lammps": l, "difference": diff, "combined_stderr": combined,
+                                 "paired_difference": paired["eta_r"], "paired_difference_stderr": paired["eta_r_stderr"],
                                  "time_ratio_lammps_over_froth": b.cost_seconds(l) / b.cost_seconds(f),
                                  "wall_ratio_lammps_over_froth": l["wall_seconds"] / f["wall_seconds"]})
 
@@ -81,6 +86,9 @@ def main():
         print("froth %-9s vs LAMMPS %-10s: d eta_r = %+.4f (combined stderr %s, %s); CPU time LAMMPS/froth = %.2f" %
               (integrator, style, diff, "%.4f" % combined if combined else "n/a", verdict,
                pair["time_ratio_lammps_over_froth"]))
+        print("    sample-by-sample froth - LAMMPS (same blocks): %+.4f +- %s" %
+              (pair["paired_difference"], "%.4f" % pair["paired_difference_stderr"]
+               if pair["paired_difference_stderr"] is not None else "n/a"))
     with open(os.path.join(work, "summary.json"), "w") as fh:
         json.dump(summary, fh, indent=1, default=float)
     print("details: %s" % os.path.join(work, "summary.json"))

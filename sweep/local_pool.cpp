@@ -34,8 +34,11 @@ class LocalPool final : public Backend {
   void start(const Job& job) override {
     // Everything the child needs is prepared before fork: it only calls async-signal-safe functions.
     const std::string worker = options_.worker.string();
+    // Cases that differ only in (epsilon, sigma, E, ...) share one initial configuration per (phi, size,
+    // seed), as the paper did: workers cache them in the work directory.
+    const std::string config_cache = (job.out_dir.parent_path() / "configurations").string();
     std::vector<std::string> args = {worker, "run", job.case_file.string(), "--out", job.out_dir.string(),
-                                     "--threads", std::to_string(job.threads)};
+                                     "--threads", std::to_string(job.threads), "--config-cache", config_cache};
     std::vector<char*> argv;
     for (std::string& arg : args) argv.push_back(arg.data());
     argv.push_back(nullptr);

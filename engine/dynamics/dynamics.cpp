@@ -44,6 +44,13 @@ namespace {
 
 using Vector = Eigen::VectorXd;
 
+// The far field's phi: what the box actually holds (the paper's construction rounds the base-box
+// count, so it differs slightly from the requested particles.phi); the case's phi without a box.
+double volume_fraction(const Case& c, const LeesEdwardsBox& box, const Positions& positions) {
+  if (!box.periodic()) return c.particles.phi;
+  return static_cast<double>(positions.size()) * sphere_volume(c.particles.radius) / box.volume();
+}
+
 std::string format_number(double value, int precision = 4) {
   std::ostringstream out;
   out.precision(precision);
@@ -75,7 +82,7 @@ class DynamicsImpl final : public Dynamics::Impl {
         viscosity_(c.flow.viscosity),
         lubrication_(make_lubrication_model(c)),
         direct_(make_direct_forces(c)),
-        far_field_(far_field_coefficients(c.model.far_field, radius_, viscosity_, c.particles.phi)),
+        far_field_(far_field_coefficients(c.model.far_field, radius_, viscosity_, volume_fraction(c, box, positions))),
         neighbours_(interaction_range(), 0.3 * c.particles.radius) {
     state_.positions = std::move(positions);
     const std::size_t n = state_.positions.size();

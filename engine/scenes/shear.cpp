@@ -11,6 +11,7 @@
 #include "engine/dynamics/dynamics.hpp"
 #include "engine/io/checkpoint.hpp"
 #include "engine/io/h5md.hpp"
+#include "engine/observables/structure.hpp"
 #include "engine/observables/viscosity.hpp"
 #include "engine/scenes/initial_positions.hpp"
 #include "engine/scenes/progress.hpp"
@@ -241,11 +242,29 @@ class ShearRun {
     Json series = Json::array();
     for (const auto& sample : samples_) series.push_back({sample.strain, finite_or_null(sample.eta_r)});
     result_["series"] = series;
+    result_.update(final_structure());
+    if (trajectory_ && trajectory_->set_aside_path())
+      result_["warnings"].push_back("an unreadable trajectory was set aside as " + *trajectory_->set_aside_path());
     if (result_["status"] == "ok" && !std::isfinite(estimate.eta_r)) {
       result_["status"] = "failed";
       result_["reason"] = "no steady samples: eta_r undefined (run.steady_from >= run.strain?)";
     }
     return result_;
+  }
+
+  // physics.md 8 on the final configuration: dispersion (Eq. 6.1) and order (q6, crystallinity).
+  Json final_structure() const {
+    try {
+      const StructureSummary s =
+          summarize_structure(dynamics_->positions(), dynamics_->box(), 2 * case_.particles.radius);
+      return {{"g_eta_mean", finite_or_null(s.mean_correlation)},
+              {"q6_mean", finite_or_null(s.mean_q6)},
+              {"crystalline_fraction", finite_or_null(s.crystalline_fraction)}};
+    } catch (const std::invalid_argument& too_small) {
+      // A box under 3 d cannot hold the 1.5 d neighbour shells without seeing images twice.
+      return {{"g_eta_mean", nullptr}, {"q6_mean", nullptr}, {"crystalline_fraction", nullptr},
+              {"note", too_small.what()}};
+    }
   }
 
   const Case& case_;

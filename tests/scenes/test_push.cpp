@@ -1,6 +1,7 @@
 // Scene push (the paper's Figs 6-8): four bubbles, one pushed through a gate of two. The paper's
 // (eps, sigma) pairs are at d = 1; here every length is scaled by s = 2a (energies by s^3, forces by
 // s^2) so that a != 1/2 gives the same geometry, and mu != 1 only stretches time.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -118,17 +119,26 @@ TEST(PushScene, FramesAndTrajectoryCoverTheRun) {
 // The full table of docs/scenes.md: both presets, all six pairs. Not part of the fast suite; run with
 //   build/tests/test_scenes --gtest_filter='PushTable.*' --gtest_also_run_disabled_tests
 TEST(PushTable, DISABLED_PrintPaperPairs) {
-  std::printf("| preset | eps | sigma | passed | min distance (d) | gate closest (d) | max deflection (a) | class | t |\n");
+  // Long enough to pass and watch the gate afterwards, short of the pair meeting the gate again
+  // through the periodic x boundary; times scale with the far-field drag (rigid 1.5 x bubble).
+  std::printf("| preset | eps | sigma | passed | min distance (d) | gate closest (d) | max deflection (a) | class | t passed |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (const char* preset : {"corrected", "published"}) {
+    const double table_duration = std::string(preset) == "corrected" ? 120 : 180;
     for (const LjPair& lj : paper_pairs) {
-      const Json r = run_push_uncached(push_case(preset, lj, 0.5, 1.0));
-      double deflection = 0;
-      for (const auto& frame : r["frames"]) deflection = std::max(deflection, frame["max_deflection"].get<double>());
+      Json user_case = push_case(preset, lj, 0.5, 1.0);
+      user_case["scene_params"]["duration"] = table_duration;  // a pair held at the gate would run for ever
+      const Json r = run_push_uncached(user_case);
+      double deflection = 0, passed_at = NAN;
+      for (const auto& frame : r["frames"]) {
+        deflection = std::max(deflection, frame["max_deflection"].get<double>());
+        if (std::isnan(passed_at) && frame["passed_through"].get<bool>()) passed_at = frame["time"];
+      }
       std::printf("| %s | %g | %g | %s | %.4f | %.4f | %.4f | %s | %.1f |\n", preset, lj.epsilon, lj.sigma,
                   r["outcome"]["passed_through"].get<bool>() ? "yes" : "no", min_distance(r),
                   r["outcome"]["gate_min_distance"].get<double>(), deflection / 0.5,
-                  r["outcome"]["classification"].get<std::string>().c_str(), r["final_time"].get<double>());
+                  r["outcome"]["classification"].get<std::string>().c_str(), passed_at);
+      std::fflush(stdout);
     }
   }
 }

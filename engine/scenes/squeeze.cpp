@@ -5,9 +5,9 @@
 //
 // Stepping is the scene's own: the gap closes like exp(-t) for spheres and ever faster for bubbles,
 // so a fixed step either wastes millions of steps far out or jumps through the last gaps. Each step
-// takes dt = min(run.dt, 2^-k run.dt) with the largest k-level at which |dh| per step stays below
-// gap_fraction_per_step of max(h, h_min) (below the floor the speed is constant); a step that moved
-// further is undone and retaken at the next level down.
+// takes dt = 2^-k run.dt (run.dt capped at duration / 400) with the smallest k at which |dh| per
+// step stays below gap_fraction_per_step of max(h, h_min) (below the floor the speed is constant),
+// judged from the last step's rate; a step that moved twice as far is undone and retaken smaller.
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -236,7 +236,9 @@ Json run_squeeze_scene(const Case& c, const RunContext& context) {
   OverlapStatistics overlaps;
   std::optional<double> contact_time;
   std::string end_reason = "duration";
-  double t = 0, h = initial_gap, rate = 0, dt_min = c.run.dt, dt_max = 0;
+  // A run to a duration is cut into enough steps for the series to resolve it.
+  const double base_dt = end.duration ? std::min(c.run.dt, *end.duration / reported_samples) : c.run.dt;
+  double t = 0, h = initial_gap, rate = 0, dt_min = base_dt, dt_max = 0;
   std::int64_t steps = 0, retaken = 0;
   series.add(0, t, h);
   const auto run_start = Clock::now();
@@ -250,17 +252,17 @@ Json run_squeeze_scene(const Case& c, const RunContext& context) {
         throw SimulationFailure("more than " + std::to_string(max_squeeze_steps) +
                                 " steps before the squeeze ended (is the pair held apart? set scene_params.duration)");
       const double floored = std::max(h, c.model.h_min);
-      int level = level_for(rate, floored, c.run.dt);
+      int level = level_for(rate, floored, base_dt);
       stepper->save();
       for (;;) {
-        double dt = std::ldexp(c.run.dt, -level);
+        double dt = std::ldexp(base_dt, -level);
         if (end.duration) dt = std::min(dt, *end.duration - t);
         const SolveReport report = stepper->step(dt);
         const double h_next = stepper->gap();
         const double moved = std::abs(h_next - h);
         if (moved > 2 * gap_fraction_per_step * floored && level < finest_level) {
           stepper->restore();
-          level = std::max(level + 1, level_for(moved / dt, floored, c.run.dt));
+          level = std::max(level + 1, level_for(moved / dt, floored, base_dt));
           ++retaken;
           continue;
         }

@@ -146,6 +146,7 @@ TEST(SqueezeScene, DurationEndsTheRunExactlyAndLogsTheSeries) {
   EXPECT_NEAR(result["final_time"].get<double>(), duration, 1e-12);
   EXPECT_TRUE(result["contact_time"].is_null());
   const Json& series = result["gap_series"];
+  EXPECT_GE(series.size(), 200u);
   EXPECT_EQ(series.front()[0], 0.0);
   EXPECT_EQ(series.front()[1], a);
   EXPECT_NEAR(series.back()[0].get<double>(), duration, 1e-12);

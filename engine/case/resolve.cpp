@@ -245,7 +245,12 @@ Json resolve_lj(const Section& model, const Context& c) {
   const std::string path = model.path("lj");
   const double epsilon = schema::non_negative(o["epsilon"], path + ".epsilon");
   const double sigma = schema::positive(o["sigma"], path + ".sigma");
-  const double cutoff = o.contains("cutoff") ? schema::positive(o["cutoff"], path + ".cutoff") : tidy_default(2.5 * sigma);
+  // The push box is 4 d across: a pair must meet one image only, so there the default range stops at
+  // 1.8 d (the LJ force at 1.8 d is below 0.2 epsilon / d at the paper's sigmas).
+  double default_cutoff = 2.5 * sigma;
+  if (c.scene == "push") default_cutoff = std::min(default_cutoff, 1.8 * 2 * c.radius);
+  const double cutoff =
+      o.contains("cutoff") ? schema::positive(o["cutoff"], path + ".cutoff") : tidy_default(default_cutoff);
   if (epsilon == 0) return nullptr;  // no force: one case however it is written
   return {{"epsilon", epsilon}, {"sigma", sigma}, {"cutoff", cutoff}};
 }

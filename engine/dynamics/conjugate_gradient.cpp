@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
+
 namespace froth {
 
 double deterministic_dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
@@ -20,6 +22,27 @@ double deterministic_dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return sum;
 }
 
+namespace {
+
+// Inverse of a diagonal block for the preconditioner. A block can be singular (a bubble with no far
+// field resists only along its pairs' normals): then the pseudo-inverse, so that directions without
+// resistance are left to the solver, which handles a consistent singular system.
+template <int Dof>
+Eigen::Matrix<double, Dof, Dof> block_inverse(const Eigen::Matrix<double, Dof, Dof>& block) {
+  using Block = Eigen::Matrix<double, Dof, Dof>;
+  const Eigen::LLT<Block> cholesky(block);
+  if (cholesky.info() == Eigen::Success && cholesky.rcond() > 1e-12) return cholesky.solve(Block::Identity());
+  const Eigen::SelfAdjointEigenSolver<Block> eigen(block);
+  const auto& values = eigen.eigenvalues();
+  const double largest = values.cwiseAbs().maxCoeff();
+  if (!(largest > 0)) return Block::Identity();  // no resistance at all: leave it to the solver to report
+  Eigen::Matrix<double, Dof, 1> inverse_values;
+  for (int k = 0; k < Dof; ++k) inverse_values(k) = values(k) > 1e-12 * largest ? 1.0 / values(k) : 0.0;
+  return eigen.eigenvectors() * inverse_values.asDiagonal() * eigen.eigenvectors().transpose();
+}
+
+}  // namespace
+
 template <int Dof>
 void ConjugateGradient<Dof>::prepare(const BlockSparseMatrix<Dof>& matrix) {
   const int n = matrix.block_rows();
@@ -29,10 +52,7 @@ void ConjugateGradient<Dof>::prepare(const BlockSparseMatrix<Dof>& matrix) {
     const auto& block = matrix.diagonal(i);
     // A zero block (a particle with no resistance at all) cannot be inverted: leave the identity so
     // the solver, not the preconditioner, reports the singular system.
-    if (block.isZero(0.0))
-      inverse_diagonal_[i].setIdentity();
-    else
-      inverse_diagonal_[i] = block.llt().solve(Eigen::Matrix<double, Dof, Dof>::Identity());
+    inverse_diagonal_[i] = block_inverse(block);
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "engine/dynamics/block_matrix.hpp"
 #include "engine/dynamics/pair_resistance.hpp"
@@ -26,6 +27,7 @@ class Dynamics::Impl {
   virtual const Positions& positions() const = 0;
   virtual const Positions& velocities() const = 0;
   virtual const Positions& spins() const = 0;
+  virtual const std::vector<double>& radii() const = 0;
   virtual const LeesEdwardsBox& box() const = 0;
   virtual std::int64_t step_count() const = 0;
   virtual double time() const = 0;
@@ -75,10 +77,11 @@ struct LubricatedPair {
 template <int Dof>
 class DynamicsImpl final : public Dynamics::Impl {
  public:
-  DynamicsImpl(const Case& c, const LeesEdwardsBox& box, Positions positions)
+  DynamicsImpl(const Case& c, const LeesEdwardsBox& box, Positions positions, std::vector<double> radii)
       : case_(c),
         box_(box),
-        radius_(c.particles.radius),
+        radius_(monodisperse_radius(c, positions.size(), radii)),
+        radii_(std::move(radii)),
         viscosity_(c.flow.viscosity),
         lubrication_(make_lubrication_model(c)),
         direct_(make_direct_forces(c)),
@@ -133,6 +136,7 @@ class DynamicsImpl final : public Dynamics::Impl {
   const Positions& positions() const override { return state_.positions; }
   const Positions& velocities() const override { return state_.velocities; }
   const Positions& spins() const override { return state_.spins; }
+  const std::vector<double>& radii() const override { return radii_; }
   const LeesEdwardsBox& box() const override { return box_; }
   std::int64_t step_count() const override { return state_.step; }
   double time() const override { return state_.time; }
@@ -156,13 +160,12 @@ class DynamicsImpl final : public Dynamics::Impl {
 
   std::vector<Mat3> particle_stress() const override {
     const std::size_t n = state_.positions.size();
-    const double particle_volume = sphere_volume(radius_);
     std::vector<Mat3> sigma(n, far_field_.stresslet * strain_rate_);
     for (const auto& contribution : pair_virials_) {
       sigma[contribution.i] += 0.5 * contribution.virial;
       sigma[contribution.j] += 0.5 * contribution.virial;
     }
-    for (Mat3& s : sigma) s /= particle_volume;
+    for (std::size_t i = 0; i < n; ++i) sigma[i] /= sphere_volume(radii_[i]);
     return sigma;
   }
 
@@ -256,7 +259,6 @@ class DynamicsImpl final : public Dynamics::Impl {
 
   void assemble(const Positions& x, const LeesEdwardsBox& box, Vector& rhs, bool measure) {
     const auto& pairs = neighbours_.pairs();
-    const double two_a = 2 * radius_;
     lubricated_.clear();
     if (measure) {
       statistics_ = PairStatistics{};
@@ -269,7 +271,7 @@ class DynamicsImpl final : public Dynamics::Impl {
       const double distance = r.norm();
       if (measure) record_statistics(p, distance);
       apply_direct_forces(p, r, distance, rhs, measure);
-      if (lubrication_ && distance - two_a <= case_.model.h_cut)
+      if (lubrication_ && distance - contact_distance(p) <= case_.model.h_cut)
         lubricated_.push_back(LubricatedPair<Dof>::at(p.i, p.j, r));
     }
     fill_lubrication_blocks();
@@ -282,6 +284,21 @@ class DynamicsImpl final : public Dynamics::Impl {
       stress_.stresslet = far_field_.stresslet * strain_rate_ * static_cast<double>(x.size()) / box_volume(box);
   }
 
+  double contact_distance(const PairIndex& p) const { return radii_[p.i] + radii_[p.j]; }
+
+  static double monodisperse_radius(const Case& c, std::size_t count, std::vector<double>& radii) {
+    const double a = c.particles.radius;
+    if (radii.empty()) radii.assign(count, a);
+    if (radii.size() != count)
+      throw std::invalid_argument("dynamics: " + std::to_string(radii.size()) + " radii for " + std::to_string(count) +
+                                  " particles");
+    for (double r : radii)
+      if (std::abs(r - a) > 1e-12 * a)
+        throw std::invalid_argument("particles have mixed radii (" + format_number(r) + " and " + format_number(a) +
+                                    "): only monodisperse suspensions are implemented");
+    return a;
+  }
+
   double box_volume(const LeesEdwardsBox& box) const {
     return box.periodic() ? box.volume() : 1.0;  // open scenes report no bulk stress
   }
@@ -292,9 +309,9 @@ class DynamicsImpl final : public Dynamics::Impl {
       statistics_.closest_i = p.i;
       statistics_.closest_j = p.j;
     }
-    if (distance < 2 * radius_) {
+    if (distance < contact_distance(p)) {
       ++statistics_.overlapping_pairs;
-      statistics_.deepest_overlap = std::max(statistics_.deepest_overlap, 2 * radius_ - distance);
+      statistics_.deepest_overlap = std::max(statistics_.deepest_overlap, contact_distance(p) - distance);
     }
   }
 
@@ -381,7 +398,8 @@ class DynamicsImpl final : public Dynamics::Impl {
 
   Case case_;
   LeesEdwardsBox box_;
-  double radius_;
+  double radius_;               // the common radius the monodisperse formulas use
+  std::vector<double> radii_;   // per particle
   double viscosity_;
   std::unique_ptr<LubricationModel> lubrication_;
   std::vector<std::unique_ptr<DirectForceLaw>> direct_;
@@ -404,7 +422,7 @@ class DynamicsImpl final : public Dynamics::Impl {
 template <int Dof>
 SolveReport DynamicsImpl<Dof>::step_inertial(double dt) {
   // Forces at (x, U') with U' the current disturbance velocities: F = b - R X'.
-  const double mass = case_.run.density * sphere_volume(radius_);
+  const double mass = case_.run.density * sphere_volume(radius_);  // monodisperse: one mass
   const double moment = 0.4 * mass * radius_ * radius_;
   auto acceleration = [&](bool measure) {
     if (neighbours_.update(state_.positions, box_, displacement_since_build_))
@@ -453,12 +471,12 @@ SolveReport DynamicsImpl<Dof>::step_inertial(double dt) {
 
 }  // namespace
 
-Dynamics::Dynamics(const Case& c, const LeesEdwardsBox& box, Positions positions) {
+Dynamics::Dynamics(const Case& c, const LeesEdwardsBox& box, Positions positions, std::vector<double> radii) {
   const bool spins = c.particles.kind == ParticleKind::sphere;
   if (spins)
-    impl_ = std::make_unique<DynamicsImpl<6>>(c, box, std::move(positions));
+    impl_ = std::make_unique<DynamicsImpl<6>>(c, box, std::move(positions), std::move(radii));
   else
-    impl_ = std::make_unique<DynamicsImpl<3>>(c, box, std::move(positions));
+    impl_ = std::make_unique<DynamicsImpl<3>>(c, box, std::move(positions), std::move(radii));
 }
 Dynamics::~Dynamics() = default;
 Dynamics::Dynamics(Dynamics&&) noexcept = default;
@@ -469,6 +487,7 @@ SolveReport Dynamics::step() { return impl_->step(); }
 const Positions& Dynamics::positions() const { return impl_->positions(); }
 const Positions& Dynamics::velocities() const { return impl_->velocities(); }
 const Positions& Dynamics::spins() const { return impl_->spins(); }
+const std::vector<double>& Dynamics::radii() const { return impl_->radii(); }
 const LeesEdwardsBox& Dynamics::box() const { return impl_->box(); }
 std::int64_t Dynamics::step_count() const { return impl_->step_count(); }
 double Dynamics::time() const { return impl_->time(); }

@@ -47,7 +47,10 @@ struct DynamicsState {
 
 class Dynamics {
  public:
-  Dynamics(const Case& c, const LeesEdwardsBox& box, Positions positions);
+  // `radii`: one per particle, or empty for all particles.radius. The radius is a per-particle
+  // property (polydisperse suspensions are the next step); the formulas are monodisperse, so mixed
+  // radii are refused (std::invalid_argument).
+  Dynamics(const Case& c, const LeesEdwardsBox& box, Positions positions, std::vector<double> radii = {});
   ~Dynamics();
   Dynamics(Dynamics&&) noexcept;
   Dynamics& operator=(Dynamics&&) noexcept;
@@ -63,6 +66,7 @@ class Dynamics {
   const Positions& positions() const;
   const Positions& velocities() const;  // disturbance velocities U' (at the step start)
   const Positions& spins() const;       // disturbance spins W' (spheres)
+  const std::vector<double>& radii() const;
   const LeesEdwardsBox& box() const;
   std::int64_t step_count() const;
   double time() const;

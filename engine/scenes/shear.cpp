@@ -102,7 +102,7 @@ class ShearRun {
   void open_trajectory(bool append) {
     if (case_.output.trajectory_every <= 0) return;
     const std::size_t n = dynamics_->positions().size();
-    trajectory_.emplace(trajectory_path(context_.out_dir), n, std::vector<double>(n, case_.particles.radius),
+    trajectory_.emplace(trajectory_path(context_.out_dir), n, dynamics_->radii(),
                         std::vector<int>(n, case_.is_bubble() ? 0 : 1), engine_version(), append);
   }
 

@@ -105,3 +105,26 @@ TEST(DeterministicDot, DoesNotDependOnTheThreadCount) {
   const double once = deterministic_dot(a, b);
   for (int repeat = 0; repeat < 5; ++repeat) EXPECT_EQ(deterministic_dot(a, b), once);
 }
+
+// Two bubbles with no far field resist only along their line of centres: the diagonal blocks are rank
+// one. The preconditioner must not turn that into garbage; a consistent load along the line solves.
+TEST(ConjugateGradient, SingularButConsistentPairSystemSolves) {
+  const std::vector<PairIndex> pairs = {{0, 1}};
+  BlockSparseMatrix<3> m;
+  m.set_pattern(2, pairs);
+  const Vec3 n = Vec3(1, 2, 2) / 3.0;
+  const Mat3 block = 7.5 * n * n.transpose();
+  m.diagonal(0) = block;
+  m.diagonal(1) = block;
+  m.upper(0) = -block;
+  m.lower(0) = -block;
+  Eigen::VectorXd b(6);
+  b << n, -n;  // equal and opposite loads along the line of centres
+  ConjugateGradient<3> cg;
+  cg.prepare(m);
+  Eigen::VectorXd x;
+  const SolveReport report = cg.solve(m, b, x, 1e-10, 50);
+  ASSERT_TRUE(report.converged) << report.relative_residual;
+  // Relative normal velocity = f / a_sq with f the load on each body (physics.md 10: dh/dt = -f / a_sq).
+  EXPECT_NEAR(n.dot(x.segment<3>(0) - x.segment<3>(3)), 1.0 / 7.5, 1e-10);
+}

@@ -1,17 +1,121 @@
+#include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "cli/commands.hpp"
+#include "engine/observables/trajectory_analysis.hpp"
 
 namespace froth::cli {
+namespace {
 
-// Placeholder until its issue lands: says so honestly and fails.
+struct AnalyzeOptions {
+  std::string dir;
+  std::optional<long> frame;
+  bool all = false;
+  bool write = false;
+};
+
+// DIR/trajectory.h5, or DIR itself when it names a file.
+std::string trajectory_path(const std::string& dir) {
+  if (std::filesystem::is_regular_file(dir)) return dir;
+  return (std::filesystem::path(dir) / "trajectory.h5").string();
+}
+
+// Frame indices to analyse; a negative --frame counts from the end (-1 is the last).
+std::vector<std::size_t> chosen_frames(const AnalyzeOptions& options, std::size_t frames) {
+  std::vector<std::size_t> indices;
+  if (options.all) {
+    for (std::size_t i = 0; i < frames; ++i) indices.push_back(i);
+    return indices;
+  }
+  const long wanted = options.frame.value_or(-1);
+  const long index = wanted < 0 ? static_cast<long>(frames) + wanted : wanted;
+  if (index < 0 || index >= static_cast<long>(frames))
+    throw std::invalid_argument("--frame " + std::to_string(wanted) + " is outside the trajectory's " +
+                                std::to_string(frames) + " frames (0.." + std::to_string(frames - 1) + ")");
+  indices.push_back(static_cast<std::size_t>(index));
+  return indices;
+}
+
+void print_header() {
+  std::printf("%6s %10s %9s %10s %9s %8s %12s %9s %9s\n", "frame", "step", "strain", "g_eta_mean", "g_eta_std",
+              "q6_mean", "crystalline", "gr_peak_r", "gr_peak_g");
+}
+
+void print_row(const FrameStructure& s, double diameter) {
+  std::printf("%6zu %10lld %9.4g %10.4f %9.4f %8.4f %12.4f %9.4f %9.4f\n", s.index, static_cast<long long>(s.step),
+              s.strain, s.g_eta_mean, s.g_eta_std, s.q6_mean, s.crystalline_fraction, s.gr_peak_r / diameter,
+              s.gr_peak_g);
+}
+
+int run_analyze(const AnalyzeOptions& options) {
+  const std::string path = trajectory_path(options.dir);
+  std::vector<FrameStructure> analysed;
+  try {
+    const std::size_t frames = trajectory_frame_count(path);
+    if (frames == 0) throw std::invalid_argument("'" + path + "' holds no frames");
+    const std::vector<std::size_t> indices = chosen_frames(options, frames);
+    std::printf("%s: %zu frames, analysing %zu (g_eta and q6 within 1.5 d; gr_peak_r in d)\n", path.c_str(), frames,
+                indices.size());
+    print_header();
+    for (std::size_t index : indices) {
+      const TrajectorySnapshot snapshot = read_trajectory_frame(path, index);
+      analysed.push_back(analyze_snapshot(snapshot));
+      print_row(analysed.back(), snapshot.diameter);
+      std::fflush(stdout);
+    }
+  } catch (const std::exception& e) {
+    // Everything up to here is about the input: a missing or foreign file, no frames, a box too
+    // small for the neighbour ranges, unequal radii.
+    std::cerr << "froth analyze: " << e.what() << "\n";
+    return exit_invalid_input;
+  }
+  if (!options.write) return exit_ok;
+  try {
+    write_structure_observables(path, analysed);
+  } catch (const std::exception& e) {
+    std::cerr << "froth analyze: cannot write the observables: " << e.what() << "\n";
+    return exit_failed;
+  }
+  std::printf("wrote /observables/{g_eta_mean,g_eta_std,q6_mean,crystalline_fraction,q6} for %zu frames to %s\n",
+              analysed.size(), path.c_str());
+  return exit_ok;
+}
+
+}  // namespace
+
 Command add_analyze_command(CLI::App& parent) {
+  auto options = std::make_shared<AnalyzeOptions>();
   Command command;
-  command.app = parent.add_subcommand("analyze", "(not implemented yet)");
-  command.run = [] {
-    std::cerr << "froth analyze: not implemented yet\n";
-    return 3;
-  };
+  CLI::App* app = parent.add_subcommand(
+      "analyze",
+      "Structure of the frames of a trajectory (physics.md 8): per frame the strain, the mean and\n"
+      "spread over particles of the local correlation g(eta) of the paper's Eq. 6.1 (neighbours within\n"
+      "1.5 d over the ideal-gas count), the mean Steinhardt q6 (FCC 0.5745), the ten Wolde-Frenkel\n"
+      "crystalline fraction, and the position (in d) and height of the first peak of g(r).\n"
+      "The box per frame is box/edges with the Lees-Edwards offset of /observables/lees_edwards_offset.\n"
+      "Examples:\n"
+      "  froth analyze runs/bubbles                 # the last frame of runs/bubbles/trajectory.h5\n"
+      "  froth analyze runs/bubbles --frame 0       # the first frame (negative counts from the end)\n"
+      "  froth analyze runs/bubbles --all --write   # every frame, stored in the trajectory\n"
+      "--write stores them in the H5MD elements /observables/g_eta_mean, g_eta_std, q6_mean,\n"
+      "crystalline_fraction (value [frames]) and q6 (value [frames, N]), one entry per trajectory\n"
+      "frame: frames analysed earlier keep their values, frames never analysed hold NaN. The file is\n"
+      "rewritten atomically. Analyse finished runs only: a run resumed\n"
+      "into the trajectory afterwards refuses its frames. analysis/structure.py plots them.\n"
+      "Exit codes: 0 ok, 2 bad input (no file, no frames, frame out of range, box too small), 1 write failed.");
+  app->add_option("DIR", options->dir, "run folder holding trajectory.h5 (or the .h5 file itself)")->required();
+  auto* frame = app->add_option("--frame", options->frame, "frame index to analyse (default -1: the last)");
+  auto* all = app->add_flag("--all", options->all, "analyse every frame");
+  frame->excludes(all);
+  app->add_flag("--write", options->write, "store the results in the trajectory's /observables");
+  command.app = app;
+  command.run = [options] { return run_analyze(*options); };
   return command;
 }
 

@@ -1,0 +1,96 @@
+#!/usr/bin/env python3
+"""Structure vs strain from a trajectory: mean q6, crystalline fraction and mean g(eta).
+
+    build/froth analyze runs/bubbles --all --write
+    /usr/bin/python3 analysis/structure.py runs/bubbles --out structure.png
+
+DIR holds trajectory.h5 (or is the file). The values are the H5MD elements that
+`froth analyze --write` stores under /observables (g_eta_mean, g_eta_std, q6_mean,
+crystalline_fraction); the strain of each analysed frame is looked up by step in
+/observables/strain. Reference lines: q6 of a perfect FCC lattice (0.5745) and g(eta) = 1 of an
+ideal gas.
+"""
+import argparse
+import pathlib
+import sys
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+FCC_Q6 = 0.5745
+NEEDED = ("q6_mean", "crystalline_fraction", "g_eta_mean")
+
+
+def element(observables, name):
+    group = observables[name]
+    return np.asarray(group["step"][()]), np.asarray(group["value"][()], dtype=float)
+
+
+def strain_of_steps(observables, steps):
+    if "strain" not in observables:
+        return None
+    all_steps, all_strain = element(observables, "strain")
+    lookup = dict(zip(all_steps.tolist(), all_strain.tolist()))
+    if not all(s in lookup for s in steps.tolist()):
+        return None
+    return np.array([lookup[s] for s in steps.tolist()])
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("dir", metavar="DIR", help="run folder with trajectory.h5, or the .h5 file")
+    parser.add_argument("--out", default="structure.png", help="output image")
+    args = parser.parse_args()
+    path = pathlib.Path(args.dir)
+    if path.is_dir():
+        path = path / "trajectory.h5"
+    try:
+        trajectory = h5py.File(path, "r")
+    except OSError as error:
+        sys.exit(f"structure.py: cannot open {path}: {error}")
+    with trajectory:
+        observables = trajectory.get("observables")
+        missing = [n for n in NEEDED if observables is None or n not in observables]
+        if missing:
+            sys.exit(f"structure.py: {path} lacks /observables/{', '.join(missing)}: "
+                     f"run `froth analyze {args.dir} --all --write` first")
+        steps, q6 = element(observables, "q6_mean")
+        _, crystalline = element(observables, "crystalline_fraction")
+        _, g_eta = element(observables, "g_eta_mean")
+        g_eta_std = element(observables, "g_eta_std")[1] if "g_eta_std" in observables else None
+        strain = strain_of_steps(observables, steps)
+    analysed = ~np.isnan(q6)  # frames never analysed hold NaN
+    if not analysed.any():
+        sys.exit(f"structure.py: no analysed frame in {path}: run `froth analyze {args.dir} --all --write`")
+    steps, q6, crystalline, g_eta = steps[analysed], q6[analysed], crystalline[analysed], g_eta[analysed]
+    g_eta_std = None if g_eta_std is None else g_eta_std[analysed]
+    strain = None if strain is None else strain[analysed]
+    x, x_label = (strain, "strain (gdot t)") if strain is not None else (steps, "step")
+    figure, (top, bottom) = plt.subplots(2, 1, figsize=(6.4, 6.4), sharex=True)
+    top.plot(x, q6, "o-", label="mean q6")
+    top.plot(x, crystalline, "s-", label="crystalline fraction")
+    top.axhline(FCC_Q6, color="grey", linestyle="--", linewidth=0.8, label="FCC q6 = 0.5745")
+    top.set_ylim(0, 1)
+    top.set_ylabel("q6, fraction")
+    top.legend(fontsize=8)
+    top.grid(alpha=0.3)
+    bottom.errorbar(x, g_eta, yerr=g_eta_std, fmt="o-", capsize=3, color="C2",
+                    label="mean g(eta) within 1.5 d (bars: spread over particles)")
+    bottom.axhline(1.0, color="grey", linestyle="--", linewidth=0.8, label="ideal gas")
+    bottom.set_xlabel(x_label)
+    bottom.set_ylabel("g(eta) (Eq. 6.1)")
+    bottom.legend(fontsize=8)
+    bottom.grid(alpha=0.3)
+    figure.suptitle(f"Structure of {path}")
+    figure.tight_layout()
+    figure.savefig(args.out, dpi=120)
+    print(f"wrote {args.out}: {len(steps)} frames, q6 {q6.min():.3f}..{q6.max():.3f}, "
+          f"crystalline {crystalline.max():.3f} at most, g_eta {g_eta.min():.3f}..{g_eta.max():.3f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -76,6 +76,11 @@ int run_analyze(const AnalyzeOptions& options) {
     return exit_invalid_input;
   }
   if (!options.write) return exit_ok;
+  const std::filesystem::path dir(options.dir);
+  if (std::filesystem::is_directory(dir) && !std::filesystem::exists(dir / "result.json"))
+    std::cerr << "froth analyze: warning: " << options.dir
+              << " has no result.json (run unfinished?): resuming it into this trajectory will fail on the new "
+                 "observables\n";
   try {
     write_structure_observables(path, analysed);
   } catch (const std::exception& e) {
@@ -106,8 +111,9 @@ Command add_analyze_command(CLI::App& parent) {
       "--write stores them in the H5MD elements /observables/g_eta_mean, g_eta_std, q6_mean,\n"
       "crystalline_fraction (value [frames]) and q6 (value [frames, N]), one entry per trajectory\n"
       "frame: frames analysed earlier keep their values, frames never analysed hold NaN. The file is\n"
-      "rewritten atomically. Analyse finished runs only: a run resumed\n"
-      "into the trajectory afterwards refuses its frames. analysis/structure.py plots them.\n"
+      "rewritten atomically. Write into finished runs only: a run resumed into the trajectory\n"
+      "afterwards refuses its frames (a warning says so when DIR has no result.json).\n"
+      "analysis/structure.py plots them.\n"
       "Exit codes: 0 ok, 2 bad input (no file, no frames, frame out of range, box too small), 1 write failed.");
   app->add_option("DIR", options->dir, "run folder holding trajectory.h5 (or the .h5 file itself)")->required();
   auto* frame = app->add_option("--frame", options->frame, "frame index to analyse (default -1: the last)");

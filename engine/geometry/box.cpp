@@ -28,11 +28,11 @@ void LeesEdwardsBox::set_strain(double strain) {
 
 Vec3 LeesEdwardsBox::minimum_image(Vec3 dx) const {
   if (!periodic_) return dx;
-  const double ny = std::round(dx.y() / lengths_.y());
+  const double ny = std::nearbyint(dx.y() / lengths_.y());
   dx.x() -= ny * offset_;
   dx.y() -= ny * lengths_.y();
-  dx.x() -= std::round(dx.x() / lengths_.x()) * lengths_.x();
-  dx.z() -= std::round(dx.z() / lengths_.z()) * lengths_.z();
+  dx.x() -= std::nearbyint(dx.x() / lengths_.x()) * lengths_.x();
+  dx.z() -= std::nearbyint(dx.z() / lengths_.z()) * lengths_.z();
   return dx;
 }
 

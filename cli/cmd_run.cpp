@@ -113,7 +113,11 @@ Command add_run_command(CLI::App& parent) {
       "Run one case and write DIR/result.json (and DIR/trajectory.h5 when output.trajectory_every > 0).\n"
       "The case JSON is resolved against its preset's defaults (see docs/case-reference.md); unknown keys\n"
       "and out-of-range values are refused, naming the JSON path.\n"
-      "Exit status: 0 ok; 1 the simulation failed (result.json says why); 2 invalid input (nothing written).\n"
+      "Scenes: shear (viscosity), squeeze (two bodies pushed together), push (a bubble through a gate).\n"
+      "Checkpoints every output.checkpoint_every steps and on Ctrl-C/SIGTERM: running the same command\n"
+      "again resumes bit for bit; a DIR holding another case is refused.\n"
+      "Exit status: 0 ok; 1 the simulation failed (result.json says why); 2 invalid input (nothing written);\n"
+      "128+signal interrupted (checkpoint written).\n"
       "Example: froth run campaigns/examples/bubbles-phi0.3.json --out runs/phi0.3");
   command.app->add_option("case", options->case_path, "case JSON file")->required()->check(CLI::ExistingFile);
   command.app->add_option("--out,-o", options->out_dir, "output directory (created if missing)")->required();

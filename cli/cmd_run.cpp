@@ -114,8 +114,8 @@ Command add_run_command(CLI::App& parent) {
       "The case JSON is resolved against its preset's defaults (see docs/case-reference.md); unknown keys\n"
       "and out-of-range values are refused, naming the JSON path.\n"
       "Scenes: shear (viscosity), squeeze (two bodies pushed together), push (a bubble through a gate).\n"
-      "Checkpoints every output.checkpoint_every steps and on Ctrl-C/SIGTERM: running the same command\n"
-      "again resumes bit for bit; a DIR holding another case is refused.\n"
+      "Shear runs checkpoint every output.checkpoint_every steps and on Ctrl-C/SIGTERM: the same command\n"
+      "run again resumes bit for bit; a DIR holding another case is refused.\n"
       "Exit status: 0 ok; 1 the simulation failed (result.json says why); 2 invalid input (nothing written);\n"
       "128+signal interrupted (checkpoint written).\n"
       "Example: froth run campaigns/examples/bubbles-phi0.3.json --out runs/phi0.3");

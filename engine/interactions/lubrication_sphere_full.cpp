@@ -5,6 +5,7 @@
 
 #include "engine/case/case.hpp"
 #include "engine/interactions/lubrication.hpp"
+#include "engine/interactions/sphere_squeeze.hpp"
 
 namespace froth {
 namespace {
@@ -20,7 +21,7 @@ class SphereFull final : public LubricationModel {
   LubricationCoefficients coefficients(double r, double gap) const override {
     const double xi = gap * inv_radius_;
     const double L = -std::log(xi);
-    return {.squeeze = squeeze_scale_ * (0.25 / xi + (9.0 / 40.0) * L + (3.0 / 112.0) * xi * L),
+    return {.squeeze = squeeze_scale_ * three_term_squeeze_factor(xi, L),
             .slide = slide_scale_ * L,
             .pump = pump_scale_ * ((3.0 / 40.0) * L + (63.0 / 1000.0) * xi * L),
             .twist = 0.0,

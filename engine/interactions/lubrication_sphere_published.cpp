@@ -6,6 +6,7 @@
 
 #include "engine/case/case.hpp"
 #include "engine/interactions/lubrication.hpp"
+#include "engine/interactions/sphere_squeeze.hpp"
 
 namespace froth {
 namespace {
@@ -23,7 +24,7 @@ class SpherePublished final : public LubricationModel {
     const double xi = gap * inv_radius_;
     const double L = -std::log(xi);
     const double half_r = 0.5 * r;
-    return {.squeeze = squeeze_scale_ * (0.25 / xi + (9.0 / 40.0) * L + (3.0 / 112.0) * xi * L),
+    return {.squeeze = squeeze_scale_ * three_term_squeeze_factor(xi, L),
             .slide = slide_scale_ * L * half_r * half_r,
             .pump = pump_scale_ * ((3.0 / 160.0) * L + (63.0 / 4000.0) * xi * L),
             .twist = 0.0,

@@ -269,6 +269,7 @@ class DynamicsImpl final : public Dynamics::Impl {
     for (const PairIndex& p : pairs) {
       const Vec3 r = box.minimum_image(x[p.j] - x[p.i]);
       const double distance = r.norm();
+      if (distance < 1e-9 * radius_) fail_coincident(p, box);
       if (measure) record_statistics(p, distance);
       apply_direct_forces(p, r, distance, rhs, measure);
       if (lubrication_ && distance - contact_distance(p) <= case_.model.h_cut)
@@ -280,8 +281,17 @@ class DynamicsImpl final : public Dynamics::Impl {
       rhs.template segment<Dof>(Dof * pair.i) += pair.drive.template head<Dof>();
       rhs.template segment<Dof>(Dof * pair.j) += pair.drive.template tail<Dof>();
     }
-    if (measure)
+    if (measure) {
       stress_.stresslet = far_field_.stresslet * strain_rate_ * static_cast<double>(x.size()) / box_volume(box);
+      check_overlap_rule(box);  // before the solve, so the reason names the pair, not a symptom
+    }
+  }
+
+  // Coincident centres have no line of centres: no pair force is defined.
+  [[noreturn]] void fail_coincident(const PairIndex& p, const LeesEdwardsBox& box) const {
+    throw SimulationFailure("particles " + std::to_string(p.i) + " and " + std::to_string(p.j) +
+                            " coincide (centre distance below 1e-9 a) at step " + std::to_string(state_.step) +
+                            ", strain " + format_number(box.strain()));
   }
 
   double contact_distance(const PairIndex& p) const { return radii_[p.i] + radii_[p.j]; }
@@ -381,7 +391,6 @@ class DynamicsImpl final : public Dynamics::Impl {
     }
     stress_.lubrication /= volume;
     for (auto& [name, part] : stress_.direct) part /= volume;
-    check_overlap_rule(box);
   }
 
   void check_overlap_rule(const LeesEdwardsBox& box) const {

@@ -226,10 +226,23 @@ class DynamicsImpl final : public Dynamics::Impl {
       box_.wrap(state_.positions[i], state_.images[i], state_.lees_edwards_shift[i]);
   }
 
-  // Assembles and solves at positions x in box; with `measure`, records stress and pair statistics.
-  SolveReport evaluate(const Positions& x, const LeesEdwardsBox& box, bool measure) {
+  // A rebuilt list starts the non-affine displacement count afresh.
+  void update_neighbours(const Positions& x, const LeesEdwardsBox& box) {
     if (neighbours_.update(x, box, displacement_since_build_))
       for (Vec3& d : displacement_since_build_) d.setZero();
+  }
+
+  // Velocity Verlet's half kick with the carried accelerations.
+  void half_kick(double dt) {
+    for (std::size_t i = 0; i < state_.positions.size(); ++i) {
+      state_.velocities[i] += 0.5 * dt * inertial_acceleration_.template segment<3>(Dof * i);
+      if constexpr (Dof == 6) state_.spins[i] += 0.5 * dt * inertial_acceleration_.template segment<3>(Dof * i + 3);
+    }
+  }
+
+  // Assembles and solves at positions x in box; with `measure`, records stress and pair statistics.
+  SolveReport evaluate(const Positions& x, const LeesEdwardsBox& box, bool measure) {
+    update_neighbours(x, box);
     Vector rhs = Vector::Zero(Dof * x.size());
     assemble(x, box, rhs, measure);
     solver_.prepare(matrix_);
@@ -434,8 +447,7 @@ SolveReport DynamicsImpl<Dof>::step_inertial(double dt) {
   const double mass = case_.run.density * sphere_volume(radius_);  // monodisperse: one mass
   const double moment = 0.4 * mass * radius_ * radius_;
   auto acceleration = [&](bool measure) {
-    if (neighbours_.update(state_.positions, box_, displacement_since_build_))
-      for (Vec3& d : displacement_since_build_) d.setZero();
+    update_neighbours(state_.positions, box_);
     Vector rhs = Vector::Zero(Dof * state_.positions.size());
     assemble(state_.positions, box_, rhs, measure);
     Vector current = Vector::Zero(rhs.size());
@@ -460,19 +472,13 @@ SolveReport DynamicsImpl<Dof>::step_inertial(double dt) {
   };
   if (inertial_acceleration_.size() == 0) inertial_acceleration_ = acceleration(false);
   // Half kick, drift, force at the new positions, half kick.
-  for (std::size_t i = 0; i < state_.positions.size(); ++i) {
-    state_.velocities[i] += 0.5 * dt * inertial_acceleration_.template segment<3>(Dof * i);
-    if constexpr (Dof == 6) state_.spins[i] += 0.5 * dt * inertial_acceleration_.template segment<3>(Dof * i + 3);
-  }
+  half_kick(dt);
   Positions velocity(state_.positions.size());
   for (std::size_t i = 0; i < velocity.size(); ++i)
     velocity[i] = state_.velocities[i] + Vec3(box_.shear_rate() * state_.positions[i].y(), 0, 0);
   advance_positions(velocity, dt);
   inertial_acceleration_ = acceleration(true);
-  for (std::size_t i = 0; i < state_.positions.size(); ++i) {
-    state_.velocities[i] += 0.5 * dt * inertial_acceleration_.template segment<3>(Dof * i);
-    if constexpr (Dof == 6) state_.spins[i] += 0.5 * dt * inertial_acceleration_.template segment<3>(Dof * i + 3);
-  }
+  half_kick(dt);
   SolveReport report;
   report.converged = true;
   return report;

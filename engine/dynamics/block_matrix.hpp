@@ -14,7 +14,8 @@ class BlockSparseMatrix {
   using Vector = Eigen::VectorXd;
 
   // Sets the pattern: one diagonal block per particle and blocks (i, j), (j, i) for every pair.
-  // `pairs` must be sorted by (i, j) with i < j.
+  // `pairs` must be sorted by (i, j) with i < j. Diagonal blocks start at zero; the off-diagonal ones
+  // are left unset (zeroing them showed in profiles), so every pair's upper() and lower() must be written.
   template <class PairRange>
   void set_pattern(int block_rows, const PairRange& pairs) {
     rows_ = block_rows;
@@ -27,7 +28,7 @@ class BlockSparseMatrix {
     for (int r = 0; r < rows_; ++r) count[r + 1] += count[r];
     row_start_ = count;
     column_.assign(row_start_[rows_], 0);
-    off_diagonal_.assign(row_start_[rows_], Block::Zero());
+    off_diagonal_.resize(row_start_[rows_]);
     pair_slot_.assign(pairs.size(), {0, 0});
     std::vector<int> fill(row_start_.begin(), row_start_.end() - 1);
     std::size_t k = 0;

@@ -1,5 +1,6 @@
 #include "engine/dynamics/conjugate_gradient.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Eigenvalues>
@@ -24,18 +25,54 @@ double deterministic_dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 
 namespace {
 
+// Inverse of a symmetric positive definite block through its Cholesky factor L, written out for the
+// fixed block size: Eigen's LLT::solve(Identity) goes through its general triangular solver, which took
+// about 15 % of an inertialess step on 6x6 blocks. Returns false when a pivot is not positive or the
+// pivots' spread (which bounds the conditioning) flags a numerically singular block.
+template <int Dof>
+bool cholesky_inverse(const Eigen::Matrix<double, Dof, Dof>& block, Eigen::Matrix<double, Dof, Dof>& inverse) {
+  double lower[Dof][Dof] = {};
+  double smallest_pivot = INFINITY, largest_pivot = 0;
+  for (int j = 0; j < Dof; ++j) {
+    double pivot_squared = block(j, j);
+    for (int k = 0; k < j; ++k) pivot_squared -= lower[j][k] * lower[j][k];
+    if (!(pivot_squared > 0)) return false;
+    lower[j][j] = std::sqrt(pivot_squared);
+    smallest_pivot = std::min(smallest_pivot, lower[j][j]);
+    largest_pivot = std::max(largest_pivot, lower[j][j]);
+    for (int i = j + 1; i < Dof; ++i) {
+      double sum = block(i, j);
+      for (int k = 0; k < j; ++k) sum -= lower[i][k] * lower[j][k];
+      lower[i][j] = sum / lower[j][j];
+    }
+  }
+  if (!(smallest_pivot > 1e-6 * largest_pivot)) return false;
+  double lower_inverse[Dof][Dof] = {};  // L^-1, lower triangular
+  for (int j = 0; j < Dof; ++j) {
+    lower_inverse[j][j] = 1.0 / lower[j][j];
+    for (int i = j + 1; i < Dof; ++i) {
+      double sum = 0;
+      for (int k = j; k < i; ++k) sum -= lower[i][k] * lower_inverse[k][j];
+      lower_inverse[i][j] = sum / lower[i][i];
+    }
+  }
+  for (int i = 0; i < Dof; ++i)  // A^-1 = L^-T L^-1
+    for (int j = i; j < Dof; ++j) {
+      double sum = 0;
+      for (int k = j; k < Dof; ++k) sum += lower_inverse[k][i] * lower_inverse[k][j];
+      inverse(i, j) = inverse(j, i) = sum;
+    }
+  return true;
+}
+
 // Inverse of a diagonal block for the preconditioner. A block can be singular (a bubble with no far
 // field resists only along its pairs' normals): then the pseudo-inverse, so that directions without
 // resistance are left to the solver, which handles a consistent singular system.
 template <int Dof>
 Eigen::Matrix<double, Dof, Dof> block_inverse(const Eigen::Matrix<double, Dof, Dof>& block) {
   using Block = Eigen::Matrix<double, Dof, Dof>;
-  const Eigen::LLT<Block> cholesky(block);
-  // The pivots' spread bounds the conditioning and costs nothing, unlike LLT::rcond() (which took
-  // 12 % of a step in a profile): a tiny pivot flags a (numerically) singular block.
-  const auto pivots = cholesky.matrixLLT().diagonal();
-  if (cholesky.info() == Eigen::Success && pivots.minCoeff() > 1e-6 * pivots.maxCoeff())
-    return cholesky.solve(Block::Identity());
+  Block inverse;
+  if (cholesky_inverse(block, inverse)) return inverse;
   const Eigen::SelfAdjointEigenSolver<Block> eigen(block);
   const auto& values = eigen.eigenvalues();
   const double largest = values.cwiseAbs().maxCoeff();
@@ -84,14 +121,17 @@ SolveReport ConjugateGradient<Dof>::solve(const BlockSparseMatrix<Dof>& matrix, 
     return report;
   }
   // The recursive residual drifts from the true one: restart from the current x until the true
-  // residual meets the tolerance (rarely more than once).
-  for (int restart = 0; restart < 4; ++restart) {
+  // residual meets the tolerance (rarely more than once). The last true residual is the reported one,
+  // so a converged solve costs its iterations plus two products.
+  constexpr int max_restarts = 4;
+  for (int restart = 0;; ++restart) {
     matrix.multiply(x, q_);
     r_ = b - q_;
     double r_norm = std::sqrt(deterministic_dot(r_, r_));
     report.relative_residual = r_norm / b_norm;
-    if (!std::isfinite(r_norm)) break;
-    if (report.relative_residual <= tolerance || report.iterations >= max_iterations) break;
+    if (!std::isfinite(r_norm) || report.relative_residual <= tolerance || report.iterations >= max_iterations ||
+        restart == max_restarts)
+      break;
     precondition(r_, z_);
     p_ = z_;
     double rz = deterministic_dot(r_, z_);
@@ -110,8 +150,6 @@ SolveReport ConjugateGradient<Dof>::solve(const BlockSparseMatrix<Dof>& matrix, 
       ++report.iterations;
     }
   }
-  matrix.multiply(x, q_);
-  report.relative_residual = std::sqrt(deterministic_dot(b - q_, b - q_)) / b_norm;
   report.finite = std::isfinite(report.relative_residual) && x.allFinite();
   report.converged = report.finite && report.relative_residual <= tolerance;
   return report;

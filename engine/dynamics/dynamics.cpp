@@ -23,7 +23,7 @@ class Dynamics::Impl {
  public:
   virtual ~Impl() = default;
   virtual void set_external_forces(std::vector<Vec3> forces) = 0;
-  virtual SolveReport step() = 0;
+  virtual SolveReport step(bool measure_stress) = 0;
   virtual const Positions& positions() const = 0;
   virtual const Positions& velocities() const = 0;
   virtual const Positions& spins() const = 0;
@@ -60,18 +60,19 @@ std::string format_number(double value, int precision = 4) {
   return out.str();
 }
 
-// A pair inside the lubrication cutoff, with what the stress needs after the solve.
+// What an evaluation records besides the forces; each level includes the one before.
+enum class Measure { nothing, statistics, stress };
+
+// A pair inside the lubrication cutoff. Each integrator fills the members it needs; the rest stay
+// uninitialised (zeroing them showed in profiles).
 template <int Dof>
 struct LubricatedPair {
   int i, j;
-  Vec3 r;  // x_j - x_i (minimum image)
-  Eigen::Matrix<double, Dof, Dof> self_1, self_2;  // diagonal blocks for 1 and 2
-  Eigen::Matrix<double, 2 * Dof, 1> drive;
-
-  static LubricatedPair at(int i, int j, const Vec3& r) {
-    return {i, j, r, Eigen::Matrix<double, Dof, Dof>::Zero(), Eigen::Matrix<double, Dof, Dof>::Zero(),
-            Eigen::Matrix<double, 2 * Dof, 1>::Zero()};
-  }
+  Vec3 r;           // x_j - x_i (minimum image)
+  double distance;  // |r|
+  Eigen::Matrix<double, Dof, Dof> self_1, self_2;  // implicit: the pair's diagonal blocks for 1 and 2
+  Eigen::Matrix<double, 2 * Dof, 1> drive;          // implicit: the imposed-flow load on (1, 2)
+  Eigen::Matrix<double, 2 * Dof, 1> force;          // explicit: drive - R_pair X' on (1, 2)
 };
 
 template <int Dof>
@@ -102,14 +103,15 @@ class DynamicsImpl final : public Dynamics::Impl {
 
   void set_external_forces(std::vector<Vec3> forces) override { external_ = std::move(forces); }
 
-  SolveReport step() override {
+  SolveReport step(bool measure_stress) override {
     const double dt = case_.run.dt;
     const std::string& integrator = case_.run.integrator;
+    const Measure measure = measure_stress ? Measure::stress : Measure::statistics;
     SolveReport report;
     if (integrator == "inertial") {
-      report = step_inertial(dt);
+      report = step_inertial(dt, measure);
     } else {
-      report = evaluate(state_.positions, box_, /*measure=*/true);
+      report = evaluate(state_.positions, box_, measure);
       Positions velocity = total_velocities(state_.positions, box_);
       if (integrator == "midpoint") {
         LeesEdwardsBox half_box = box_;
@@ -119,7 +121,7 @@ class DynamicsImpl final : public Dynamics::Impl {
         Positions half_wrapped = half;
         wrap_copy(half_wrapped, half_box);
         Vector start_solution = solution_;
-        evaluate(half_wrapped, half_box, /*measure=*/false);
+        evaluate(half_wrapped, half_box, Measure::nothing);
         velocity = total_velocities(half, half_box);
         // The start-of-step disturbance velocities stay the reported ones (and the warm start of the
         // next step's first solve).
@@ -240,18 +242,19 @@ class DynamicsImpl final : public Dynamics::Impl {
     }
   }
 
-  // Assembles and solves at positions x in box; with `measure`, records stress and pair statistics.
-  SolveReport evaluate(const Positions& x, const LeesEdwardsBox& box, bool measure) {
+  // Assembles and solves (R_iso + R_lub) X' = load at positions x in box.
+  SolveReport evaluate(const Positions& x, const LeesEdwardsBox& box, Measure measure) {
     update_neighbours(x, box);
-    Vector rhs = Vector::Zero(Dof * x.size());
-    assemble(x, box, rhs, measure);
+    load_.setZero(Dof * x.size());
+    collect_pairs(x, box, load_, measure);
+    assemble_resistance(load_);
     solver_.prepare(matrix_);
-    if (solution_.size() != rhs.size()) solution_ = Vector::Zero(rhs.size());
+    if (solution_.size() != load_.size()) solution_ = Vector::Zero(load_.size());
     const SolveReport report =
-        solver_.solve(matrix_, rhs, solution_, case_.solver.tolerance, case_.solver.max_iterations);
+        solver_.solve(matrix_, load_, solution_, case_.solver.tolerance, case_.solver.max_iterations);
     check_solve(report, box);
     unpack(solution_);
-    if (measure) measure_lubrication_stress(box);
+    if (measure == Measure::stress) measure_lubrication_stress(box);
     return report;
   }
 
@@ -270,34 +273,42 @@ class DynamicsImpl final : public Dynamics::Impl {
     }
   }
 
-  void assemble(const Positions& x, const LeesEdwardsBox& box, Vector& rhs, bool measure) {
-    const auto& pairs = neighbours_.pairs();
+  // One pass over the neighbour pairs: direct and external forces into `load`, the pair statistics
+  // and overlap rule, and the list of lubricated pairs.
+  void collect_pairs(const Positions& x, const LeesEdwardsBox& box, Vector& load, Measure measure) {
     lubricated_.clear();
-    if (measure) {
-      statistics_ = PairStatistics{};
-      pair_virials_.clear();
-      stress_ = StressParts{};
-      for (const auto& law : direct_) stress_.direct[law->name()] = Mat3::Zero();
-    }
-    for (const PairIndex& p : pairs) {
+    if (measure != Measure::nothing) statistics_ = PairStatistics{};
+    if (measure == Measure::stress) start_stress(box);
+    for (const PairIndex& p : neighbours_.pairs()) {
       const Vec3 r = box.minimum_image(x[p.j] - x[p.i]);
       const double distance = r.norm();
       if (distance < 1e-9 * radius_) fail_coincident(p, box);
-      if (measure) record_statistics(p, distance);
-      apply_direct_forces(p, r, distance, rhs, measure);
-      if (lubrication_ && distance - contact_distance(p) <= case_.model.h_cut)
-        lubricated_.push_back(LubricatedPair<Dof>::at(p.i, p.j, r));
+      if (measure != Measure::nothing) record_statistics(p, distance);
+      apply_direct_forces(p, r, distance, load, measure);
+      if (lubrication_ && distance - contact_distance(p) <= case_.model.h_cut) {
+        LubricatedPair<Dof>& pair = lubricated_.emplace_back();
+        pair.i = p.i;
+        pair.j = p.j;
+        pair.r = r;
+        pair.distance = distance;
+      }
     }
-    fill_lubrication_blocks();
-    add_far_field_and_external(rhs);
-    for (const auto& pair : lubricated_) {
-      rhs.template segment<Dof>(Dof * pair.i) += pair.drive.template head<Dof>();
-      rhs.template segment<Dof>(Dof * pair.j) += pair.drive.template tail<Dof>();
-    }
-    if (measure) {
-      stress_.stresslet = far_field_.stresslet * strain_rate_ * static_cast<double>(x.size()) / box_volume(box);
-      check_overlap_rule(box);  // before the solve, so the reason names the pair, not a symptom
-    }
+    if (!external_.empty())
+      for (std::size_t i = 0; i < x.size(); ++i) load.template segment<3>(Dof * i) += external_[i];
+    if (measure != Measure::nothing) check_overlap_rule(box);  // before the solve: the reason names the pair
+  }
+
+  void start_stress(const LeesEdwardsBox& box) {
+    pair_virials_.clear();
+    stress_ = StressParts{};
+    for (const auto& law : direct_) stress_.direct[law->name()] = Mat3::Zero();
+    stress_.stresslet =
+        far_field_.stresslet * strain_rate_ * static_cast<double>(state_.positions.size()) / box_volume(box);
+  }
+
+  PairResistance<Dof> resistance_of(const LubricatedPair<Dof>& pair) const {
+    const double gap = floored_gap(pair.distance, radius_, case_.model.h_min, case_.model.gap_floor);
+    return pair_resistance<Dof>(lubrication_->coefficients(pair.distance, gap), pair.r / pair.distance, strain_rate_);
   }
 
   // Coincident centres have no line of centres: no pair force is defined.
@@ -338,70 +349,96 @@ class DynamicsImpl final : public Dynamics::Impl {
     }
   }
 
-  void apply_direct_forces(const PairIndex& p, const Vec3& r, double distance, Vector& rhs, bool measure) {
+  void apply_direct_forces(const PairIndex& p, const Vec3& r, double distance, Vector& load, Measure measure) {
     if (direct_.empty()) return;
     const Vec3 n = r / distance;
     for (const auto& law : direct_) {
       if (distance >= law->cutoff()) continue;
       const double magnitude = law->normal_force(distance);
       const Vec3 force_on_1 = -magnitude * n;
-      rhs.template segment<3>(Dof * p.i) += force_on_1;
-      rhs.template segment<3>(Dof * p.j) -= force_on_1;
-      if (measure) {
+      load.template segment<3>(Dof * p.i) += force_on_1;
+      load.template segment<3>(Dof * p.j) -= force_on_1;
+      if (measure == Measure::stress) {
         const Mat3 virial = r * force_on_1.transpose();
         stress_.direct[law->name()] += virial;
         pair_virials_.push_back({p.i, p.j, virial});
-        if (law->at_cap(distance)) ++statistics_.pairs_at_cap;
       }
+      if (measure != Measure::nothing && law->at_cap(distance)) ++statistics_.pairs_at_cap;
     }
   }
 
-  void fill_lubrication_blocks() {
-    matrix_.set_pattern(static_cast<int>(state_.positions.size()), lubricated_);
-    const double h_min = case_.model.h_min;
-    const std::string& floor = case_.model.gap_floor;
+  // R_lub + R_iso into matrix_, and each lubricated pair's drive into the load (implicit integrators).
+  void assemble_resistance(Vector& load) {
+    const int n = static_cast<int>(state_.positions.size());
+    matrix_.set_pattern(n, lubricated_);
     const int count = static_cast<int>(lubricated_.size());
 #pragma omp parallel for schedule(static)
     for (int k = 0; k < count; ++k) {
       auto& pair = lubricated_[k];
-      const double distance = pair.r.norm();
-      const LubricationCoefficients c =
-          lubrication_->coefficients(distance, floored_gap(distance, radius_, h_min, floor));
-      const PairResistance<Dof> block = pair_resistance<Dof>(c, pair.r / distance, strain_rate_);
+      const PairResistance<Dof> block = resistance_of(pair);
       pair.self_1 = block.matrix.template topLeftCorner<Dof, Dof>();
       pair.self_2 = block.matrix.template bottomRightCorner<Dof, Dof>();
       matrix_.upper(k) = block.matrix.template topRightCorner<Dof, Dof>();
       matrix_.lower(k) = block.matrix.template bottomLeftCorner<Dof, Dof>();
       pair.drive = block.drive;
     }
-    for (const auto& pair : lubricated_) {
+    for (const auto& pair : lubricated_) {  // serial: a fixed summation order
       matrix_.diagonal(pair.i) += pair.self_1;
       matrix_.diagonal(pair.j) += pair.self_2;
+      load.template segment<Dof>(Dof * pair.i) += pair.drive.template head<Dof>();
+      load.template segment<Dof>(Dof * pair.j) += pair.drive.template tail<Dof>();
     }
-  }
-
-  void add_far_field_and_external(Vector& rhs) {
-    const int n = static_cast<int>(state_.positions.size());
     for (int i = 0; i < n; ++i) {
       auto& block = matrix_.diagonal(i);
       block.template topLeftCorner<3, 3>() += far_field_.drag * Mat3::Identity();
       if constexpr (Dof == 6) block.template bottomRightCorner<3, 3>() += far_field_.spin * Mat3::Identity();
-      if (!external_.empty()) rhs.template segment<3>(Dof * i) += external_[i];
     }
+  }
+
+  // The explicit integrator needs only the forces at the current velocities: drive - R X' pair by
+  // pair, without building the matrix. Pairs are evaluated in parallel, summed serially.
+  void add_resistance_forces(Vector& force, Measure measure) {
+    const Vector& velocity = solution_;  // X' at the step, packed as the solver's unknowns
+    const int count = static_cast<int>(lubricated_.size());
+#pragma omp parallel for schedule(static)
+    for (int k = 0; k < count; ++k) {
+      auto& pair = lubricated_[k];
+      const PairResistance<Dof> block = resistance_of(pair);
+      Eigen::Matrix<double, 2 * Dof, 1> pair_velocity;
+      pair_velocity << velocity.template segment<Dof>(Dof * pair.i), velocity.template segment<Dof>(Dof * pair.j);
+      pair.force.noalias() = block.drive - block.matrix * pair_velocity;
+    }
+    for (const auto& pair : lubricated_) {
+      force.template segment<Dof>(Dof * pair.i) += pair.force.template head<Dof>();
+      force.template segment<Dof>(Dof * pair.j) += pair.force.template tail<Dof>();
+      if (measure == Measure::stress) add_lubrication_virial(pair, pair.force.template head<3>());
+    }
+    for (std::size_t i = 0; i < state_.positions.size(); ++i) {
+      force.template segment<3>(Dof * i) -= far_field_.drag * velocity.template segment<3>(Dof * i);
+      if constexpr (Dof == 6) force.template segment<3>(Dof * i + 3) -= far_field_.spin * velocity.template segment<3>(Dof * i + 3);
+    }
+  }
+
+  void add_lubrication_virial(const LubricatedPair<Dof>& pair, const Vec3& force_on_1) {
+    const Mat3 virial = pair.r * force_on_1.transpose();
+    stress_.lubrication += virial;
+    pair_virials_.push_back({pair.i, pair.j, virial});
   }
 
   // Force on 1 from each lubricated pair at the solved X': f_12 = drive_1 - M11 X1 - M12 X2.
   void measure_lubrication_stress(const LeesEdwardsBox& box) {
-    const double volume = box_volume(box);
     for (std::size_t k = 0; k < lubricated_.size(); ++k) {
       const auto& pair = lubricated_[k];
       const Eigen::Matrix<double, Dof, 1> f1 = pair.drive.template head<Dof>() -
                                                 pair.self_1 * solution_.template segment<Dof>(Dof * pair.i) -
                                                 matrix_.upper(k) * solution_.template segment<Dof>(Dof * pair.j);
-      const Mat3 virial = pair.r * f1.template head<3>().transpose();
-      stress_.lubrication += virial;
-      pair_virials_.push_back({pair.i, pair.j, virial});
+      add_lubrication_virial(pair, f1.template head<3>());
     }
+    finish_stress(box);
+  }
+
+  void finish_stress(const LeesEdwardsBox& box) {
+    const double volume = box_volume(box);
     stress_.lubrication /= volume;
     for (auto& [name, part] : stress_.direct) part /= volume;
   }
@@ -416,7 +453,7 @@ class DynamicsImpl final : public Dynamics::Impl {
   }
 
   // Explicit velocity Verlet with inertia and no solve (physics.md 3, `inertial`).
-  SolveReport step_inertial(double dt);
+  SolveReport step_inertial(double dt, Measure measure);
 
   Case case_;
   LeesEdwardsBox box_;
@@ -432,6 +469,7 @@ class DynamicsImpl final : public Dynamics::Impl {
   Positions displacement_since_build_;
   std::vector<Vec3> external_;
   std::vector<LubricatedPair<Dof>> lubricated_;
+  Vector load_;
   BlockSparseMatrix<Dof> matrix_;
   ConjugateGradient<Dof> solver_;
   Vector solution_;
@@ -442,26 +480,22 @@ class DynamicsImpl final : public Dynamics::Impl {
 };
 
 template <int Dof>
-SolveReport DynamicsImpl<Dof>::step_inertial(double dt) {
+SolveReport DynamicsImpl<Dof>::step_inertial(double dt, Measure measure) {
   // Forces at (x, U') with U' the current disturbance velocities: F = b - R X'.
   const double mass = case_.run.density * sphere_volume(radius_);  // monodisperse: one mass
   const double moment = 0.4 * mass * radius_ * radius_;
-  auto acceleration = [&](bool measure) {
+  auto acceleration = [&](Measure level) {
     update_neighbours(state_.positions, box_);
-    Vector rhs = Vector::Zero(Dof * state_.positions.size());
-    assemble(state_.positions, box_, rhs, measure);
-    Vector current = Vector::Zero(rhs.size());
+    Vector force = Vector::Zero(Dof * state_.positions.size());
+    collect_pairs(state_.positions, box_, force, level);
+    solution_.resize(force.size());
     for (std::size_t i = 0; i < state_.positions.size(); ++i) {
-      current.template segment<3>(Dof * i) = state_.velocities[i];
-      if constexpr (Dof == 6) current.template segment<3>(Dof * i + 3) = state_.spins[i];
+      solution_.template segment<3>(Dof * i) = state_.velocities[i];
+      if constexpr (Dof == 6) solution_.template segment<3>(Dof * i + 3) = state_.spins[i];
     }
-    solution_ = current;
-    Vector resisted;
-    matrix_.multiply(current, resisted);
-    Vector force = rhs - resisted;
-    if (!force.allFinite())
-      throw SimulationFailure("non-finite forces at step " + std::to_string(state_.step));
-    if (measure) measure_lubrication_stress(box_);
+    add_resistance_forces(force, level);
+    if (!force.allFinite()) throw SimulationFailure("non-finite forces at step " + std::to_string(state_.step));
+    if (level == Measure::stress) finish_stress(box_);
     // Disturbance velocity changes also because the particle samples u_inf at a moving y.
     for (std::size_t i = 0; i < state_.positions.size(); ++i) {
       force.template segment<3>(Dof * i) /= mass;
@@ -470,14 +504,14 @@ SolveReport DynamicsImpl<Dof>::step_inertial(double dt) {
     }
     return force;
   };
-  if (inertial_acceleration_.size() == 0) inertial_acceleration_ = acceleration(false);
+  if (inertial_acceleration_.size() == 0) inertial_acceleration_ = acceleration(Measure::nothing);
   // Half kick, drift, force at the new positions, half kick.
   half_kick(dt);
   Positions velocity(state_.positions.size());
   for (std::size_t i = 0; i < velocity.size(); ++i)
     velocity[i] = state_.velocities[i] + Vec3(box_.shear_rate() * state_.positions[i].y(), 0, 0);
   advance_positions(velocity, dt);
-  inertial_acceleration_ = acceleration(true);
+  inertial_acceleration_ = acceleration(measure);
   half_kick(dt);
   SolveReport report;
   report.converged = true;
@@ -498,7 +532,7 @@ Dynamics::Dynamics(Dynamics&&) noexcept = default;
 Dynamics& Dynamics::operator=(Dynamics&&) noexcept = default;
 
 void Dynamics::set_external_forces(std::vector<Vec3> forces) { impl_->set_external_forces(std::move(forces)); }
-SolveReport Dynamics::step() { return impl_->step(); }
+SolveReport Dynamics::step(bool measure_stress) { return impl_->step(measure_stress); }
 const Positions& Dynamics::positions() const { return impl_->positions(); }
 const Positions& Dynamics::velocities() const { return impl_->velocities(); }
 const Positions& Dynamics::spins() const { return impl_->spins(); }

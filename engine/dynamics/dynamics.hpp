@@ -59,9 +59,11 @@ class Dynamics {
   void set_external_forces(std::vector<Vec3> forces);
 
   // Advances one time step with the case's integrator. Returns the solve of the step's first
-  // evaluation (the one the stress is measured at). Throws SimulationFailure on non-finite values or a
-  // solver that did not converge.
-  SolveReport step();
+  // evaluation (the one the stress is measured at). Pair statistics and the overlap rule are checked
+  // every step; the stress only with `measure_stress` (it costs a pass over the pairs, and scenes
+  // sample it every few steps). Throws SimulationFailure on non-finite values or a solver that did not
+  // converge.
+  SolveReport step(bool measure_stress = true);
 
   const Positions& positions() const;
   const Positions& velocities() const;  // disturbance velocities U' (at the step start)
@@ -70,7 +72,7 @@ class Dynamics {
   const LeesEdwardsBox& box() const;
   std::int64_t step_count() const;
   double time() const;
-  // Stress at the start of the last step (physics.md 7).
+  // Stress at the start of the last step measured with measure_stress (physics.md 7).
   const StressParts& stress() const;
   const PairStatistics& pair_statistics() const;
   const std::vector<Eigen::Vector3i>& images() const;

@@ -26,16 +26,6 @@ void LeesEdwardsBox::set_strain(double strain) {
   if (offset_ < 0) offset_ += lengths_.x();
 }
 
-Vec3 LeesEdwardsBox::minimum_image(Vec3 dx) const {
-  if (!periodic_) return dx;
-  const double ny = std::nearbyint(dx.y() / lengths_.y());
-  dx.x() -= ny * offset_;
-  dx.y() -= ny * lengths_.y();
-  dx.x() -= std::nearbyint(dx.x() / lengths_.x()) * lengths_.x();
-  dx.z() -= std::nearbyint(dx.z() / lengths_.z()) * lengths_.z();
-  return dx;
-}
-
 void LeesEdwardsBox::wrap(Vec3& x, Eigen::Vector3i& image, double& lees_edwards_shift) const {
   if (!periodic_) return;
   const double ny = std::floor(x.y() / lengths_.y());

@@ -26,8 +26,17 @@ class LeesEdwardsBox {
   void advance(double dt);
   void set_strain(double strain);
 
-  // Minimum-image vector of dx = x2 - x1 including the Lees-Edwards shift.
-  Vec3 minimum_image(Vec3 dx) const;
+  // Minimum-image vector of dx = x2 - x1 including the Lees-Edwards shift. Inline: it runs once per
+  // neighbour pair per evaluation and was 4-7 % of a step as an out-of-line call.
+  Vec3 minimum_image(Vec3 dx) const {
+    if (!periodic_) return dx;
+    const double ny = std::nearbyint(dx.y() / lengths_.y());
+    dx.x() -= ny * offset_;
+    dx.y() -= ny * lengths_.y();
+    dx.x() -= std::nearbyint(dx.x() / lengths_.x()) * lengths_.x();
+    dx.z() -= std::nearbyint(dx.z() / lengths_.z()) * lengths_.z();
+    return dx;
+  }
   // Brings x back into [0, L) in every direction, counting boundary crossings in `image`. A crossing
   // of y also shifts x by the current offset, which is added to `lees_edwards_shift`, so the unwrapped
   // position is x + image * L + (lees_edwards_shift, 0, 0).

@@ -113,7 +113,7 @@ class ShearRun {
     const bool framing = trajectory_ && step % case_.output.trajectory_every == 0;
     std::optional<FrameCapture> frame;
     if (framing) frame = capture();
-    solver_.add(dynamics_->step());
+    solver_.add(dynamics_->step(/*measure_stress=*/sampling || framing));
     if (sampling) record_sample(strain);
     if (frame) write_frame(*frame);
     const std::int64_t done = dynamics_->step_count();

@@ -1,0 +1,191 @@
+// Every combination of campaigns/extremes.json at small size (N 64-100, strain 0.2-0.3) through the
+// real shear scene: each runs to a bounded eta_r or fails with a reason naming the pair, step or
+// strain. Where the physics fixes the outcome (inertial stability, coincident input) it is asserted.
+#include "tests/extremes/extremes_fixtures.hpp"
+
+using namespace froth;
+using namespace froth::extremes;
+
+namespace {
+
+// 150 particles: at phi 0.55 the box (6.3 d) still exceeds twice the bubbles' LJ reach.
+constexpr int count = 150;
+
+Json positions_json(const std::vector<Vec3>& x) {
+  Json list = Json::array();
+  for (const Vec3& p : x) list.push_back({p.x(), p.y(), p.z()});
+  return list;
+}
+
+Json inline_case(const std::string& kind, const std::vector<Vec3>& x, double edge, const Json& changes = Json::object()) {
+  Json user = {{"scene", "shear"},
+               {"particles", {{"kind", kind}, {"radius", radius}, {"positions", positions_json(x)}, {"box", edge}}},
+               {"flow", {{"viscosity", viscosity}}},
+               {"run", {{"strain", 0.2}, {"block_strain", 0.04}, {"sample_every", 5}}}};
+  user.merge_patch(changes);
+  return user;
+}
+
+// n^3 particles on a simple cubic lattice of spacing d: every particle touches six others exactly
+// (phi = pi / 6 = 0.524).
+std::vector<Vec3> touching_lattice(int n) {
+  std::vector<Vec3> x;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) x.emplace_back((i + 0.5) * diameter, (j + 0.5) * diameter, (k + 0.5) * diameter);
+  return x;
+}
+
+const char* const kinds[] = {"bubble", "sphere"};
+
+// The inertial integrator's estimate (physics.md 3): stable for dt below m / a_sq(h_min). Velocity
+// Verlet damps a drag mode of rate k (= lambda / m) only while k dt < 4; the stiffest mode of a chain
+// of pairs held at the gap floor has lambda = 4 a_sq(h_min), hence dt < m / a_sq(h_min).
+double inertial_dt_limit(double density, double h_min_over_a = 0.01) {
+  return particle_mass(density) / sphere_squeeze_at(h_min_over_a);
+}
+
+}  // namespace
+
+TEST(ExtremeCases, DenseSuspensionsAtPhiHalfAndPointFiftyFiveRun) {
+  for (const char* kind : kinds)
+    for (double phi : {0.5, 0.55}) {
+      const Json result = run_case(small_case(kind, phi, count));
+      EXPECT_TRUE(ran_to_sensible_viscosity(result, suspension_range(kind, phi))) << kind << " phi " << phi;
+    }
+}
+
+TEST(ExtremeCases, GapFloorDownToOneTenThousandthOfTheRadius) {
+  for (const char* kind : kinds) {
+    const Json result = run_case(small_case(kind, 0.45, count, {{"model", {{"h_min", 1e-4 * radius}}}}));
+    EXPECT_TRUE(sensible_or_precise(result, suspension_range(kind, 0.45))) << kind;
+  }
+  // a_sq grows as 1 / h_min: the inertial limit drops to m / a_sq(1e-4 a), far below dt = 0.001.
+  ASSERT_LT(inertial_dt_limit(1, 1e-4), 0.1 * 0.001);
+  const Json inertial = run_case(
+      small_case("sphere", 0.45, count, {{"model", {{"h_min", 1e-4 * radius}}}, {"run", {{"integrator", "inertial"}}}}));
+  EXPECT_TRUE(failed_precisely(inertial));
+}
+
+TEST(ExtremeCases, InertialessIntegratorsRunAtTwiceThePapersTimeStep) {
+  for (const char* kind : kinds)
+    for (const char* integrator : {"euler", "midpoint"}) {
+      const Json result =
+          run_case(small_case(kind, 0.45, count, {{"run", {{"dt", 0.004}, {"integrator", integrator}}}}));
+      EXPECT_TRUE(ran_to_sensible_viscosity(result, suspension_range(kind, 0.45))) << kind << " " << integrator;
+    }
+}
+
+TEST(ExtremeCases, InertialSpheresFailAboveTheirStabilityLimitAndRunBelowIt) {
+  const double limit = inertial_dt_limit(1);  // 1.5e-3 at a = 0.6, mu = 2, density 1
+  for (double dt : {0.004, 1.3 * limit}) {
+    const Json result = run_case(small_case("sphere", 0.45, count, {{"run", {{"dt", dt}, {"integrator", "inertial"}, {"strain", 0.3}}}}));
+    EXPECT_TRUE(failed_precisely(result)) << "dt " << dt << " limit " << limit;
+  }
+  const Json stable = run_case(
+      small_case("sphere", 0.45, count, {{"run", {{"dt", 0.8 * limit}, {"integrator", "inertial"}, {"strain", 0.3}}}}));
+  EXPECT_TRUE(ran_to_sensible_viscosity(stable, suspension_range("sphere", 0.45))) << "dt " << 0.8 * limit;
+}
+
+TEST(ExtremeCases, InertialBubblesRunAtFourTimesThePapersTimeStep) {
+  // Bubbles resist squeeze only logarithmically (a_sq = pi mu a [ln(a/h) + c0]): their limit is ~30x
+  // the spheres', far above 0.004.
+  const double bubble_squeeze = pi * viscosity * radius * (std::log(100.0) + 0.5407);
+  ASSERT_GT(particle_mass(1) / bubble_squeeze, 10 * 0.004);
+  const Json result = run_case(small_case("bubble", 0.45, count, {{"run", {{"dt", 0.004}, {"integrator", "inertial"}}}}));
+  EXPECT_TRUE(ran_to_sensible_viscosity(result, suspension_range("bubble", 0.45)));
+}
+
+TEST(ExtremeCases, ElasticModulusZeroAndTenThousand) {
+  for (double E : {0.0, 1e4}) {
+    const Json result = run_case(small_case("bubble", 0.45, count, {{"model", {{"elastic", {{"E", E}}}}}}));
+    EXPECT_TRUE(sensible_or_precise(result, suspension_range("bubble", 0.45))) << "E " << E;
+  }
+}
+
+TEST(ExtremeCases, LennardJonesDepthZeroAndPointOne) {
+  for (double epsilon : {0.0, 0.1}) {
+    const Json result = run_case(small_case("bubble", 0.45, count, {{"model", {{"lj", {{"epsilon", epsilon}}}}}}));
+    EXPECT_TRUE(sensible_or_precise(result, suspension_range("bubble", 0.45))) << "epsilon " << epsilon;
+  }
+}
+
+TEST(ExtremeCases, LennardJonesRangeFromPointTwoToOneDiameter) {
+  // sigma 0.2 d lets bubbles interpenetrate (its repulsion starts inside 0.23 d): cut short at 0.5 d.
+  for (const Json& lj : {Json{{"sigma", 0.2 * diameter}, {"cutoff", 0.5 * diameter}}, Json{{"sigma", 1.0 * diameter}}}) {
+    const Json result = run_case(small_case("bubble", 0.45, count, {{"model", {{"lj", lj}}}}));
+    EXPECT_TRUE(sensible_or_precise(result, suspension_range("bubble", 0.45))) << lj.dump();
+  }
+}
+
+TEST(ExtremeCases, ShearRatesFromOneHundredthToTen) {
+  // The strain per step gdot dt stays 0.001, as in the campaign.
+  for (const char* kind : kinds)
+    for (double rate : {0.01, 10.0}) {
+      const Json result = run_case(
+          small_case(kind, 0.45, count, {{"flow", {{"shear_rate", rate}}}, {"run", {{"dt", 0.001 / rate}}}}));
+      EXPECT_TRUE(sensible_or_precise(result, suspension_range(kind, 0.45))) << kind << " gdot " << rate;
+    }
+}
+
+TEST(ExtremeCases, SingleParticleGivesTheDiluteLimitWithEveryIntegrator) {
+  const double edge = 7.0;
+  const double phi = sphere_volume(radius) / (edge * edge * edge);
+  for (const char* kind : kinds)
+    for (const char* integrator : {"euler", "midpoint", "inertial"}) {
+      const Json result =
+          run_case(inline_case(kind, {Vec3(3, 3, 3)}, edge, {{"run", {{"integrator", integrator}, {"dt", 0.004}}}}));
+      ASSERT_EQ(result["status"], "ok") << kind << " " << integrator << " " << result["reason"];
+      EXPECT_NEAR(result["eta_r"].get<double>(), 1 + stresslet_floor(kind, phi), 1e-12) << kind << " " << integrator;
+    }
+}
+
+TEST(ExtremeCases, TwoParticlesStayNearTheDiluteLimit) {
+  // Two particles 0.1 a apart in a box of 5 d: one lubricated pair adds to the two-particle stresslet
+  // but cannot make a dilute suspension (phi = 0.008) dense: below 1 + 10 (2.5 phi).
+  const double edge = 5 * diameter;
+  const double phi = 2 * sphere_volume(radius) / (edge * edge * edge);
+  for (const char* kind : kinds)
+    for (const char* integrator : {"euler", "midpoint", "inertial"}) {
+      const Json result = run_case(inline_case(kind, {Vec3(1, 2, 2), Vec3(1 + 0.7071 * (diameter + 0.1 * radius), 2 + 0.7071 * (diameter + 0.1 * radius), 2)},
+                                               edge, {{"run", {{"integrator", integrator}}}}));
+      EXPECT_TRUE(ran_to_sensible_viscosity(result, {1 + stresslet_floor(kind, phi), 1 + 25 * phi}))
+          << kind << " " << integrator;
+    }
+}
+
+TEST(ExtremeCases, ExactlyTouchingLatticeRunsOrFailsPrecisely) {
+  const int n = 5;  // 125 particles, each touching six
+  const double phi = pi / 6;
+  for (const char* kind : kinds)
+    for (const char* integrator : {"euler", "midpoint"}) {
+      const Json result = run_case(inline_case(kind, touching_lattice(n), n * diameter, {{"run", {{"integrator", integrator}}}}));
+      EXPECT_TRUE(sensible_or_precise(result, suspension_range(kind, phi))) << kind << " " << integrator;
+    }
+}
+
+TEST(ExtremeCases, ExactOverlapInTheInputNamesThePairWithEveryIntegrator) {
+  std::vector<Vec3> x = touching_lattice(5);  // 125 particles
+  x.push_back(x[5]);                          // particle 125 sits exactly on particle 5
+  for (const char* kind : kinds)
+    for (const char* integrator : {"euler", "midpoint", "inertial"}) {
+      const Json result = run_case(inline_case(kind, x, 5 * diameter, {{"run", {{"integrator", integrator}}}}));
+      ASSERT_TRUE(failed_precisely(result)) << kind << " " << integrator;
+      EXPECT_TRUE(std::regex_match(result["reason"].get<std::string>(), coincide_reason)) << result["reason"];
+      EXPECT_NE(result["reason"].get<std::string>().find("particles 5 and 125 coincide"), std::string::npos)
+          << result["reason"];
+    }
+}
+
+TEST(ExtremeCases, DeepInputOverlapNamesThePairAndTheLimit) {
+  // Bubbles may interpenetrate to 0.5 d, spheres to 0.9 d: 0.4 d fails both, at strain 0.
+  std::vector<Vec3> x = touching_lattice(5);
+  x.push_back(x[62] + Vec3(0, 0, 0.4 * diameter));  // 125 is 0.4 d from the centre particle 62, 0.6 d from 63
+  for (const char* kind : kinds) {
+    const Json result = run_case(inline_case(kind, x, 5 * diameter));
+    ASSERT_TRUE(failed_precisely(result)) << kind;
+    EXPECT_NE(result["reason"].get<std::string>().find("centre distance 0.4 d between particles 62 and 125 at strain 0"),
+              std::string::npos)
+        << result["reason"];
+  }
+}

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Builds froth_micro in its own build dir and prints the kernel table for each thread count.
+#   bench/micro/run.sh [--threads "1 2"] [--build DIR] [--repetitions R] [--min-time S]
+#                      [--time cpu|real] [--filter REGEX]
+# JSON results land in DIR/micro-<threads>t.json; configurations are cached in DIR/micro-configurations.
+set -euo pipefail
+
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+build="$root/build-micro"
+threads="1 2"
+repetitions=3
+min_time=0.2
+time_basis=cpu
+filter=.
+while [ $# -gt 0 ]; do
+    case "$1" in
+        --threads) threads="$2"; shift 2 ;;
+        --build) build="$2"; shift 2 ;;
+        --repetitions) repetitions="$2"; shift 2 ;;
+        --min-time) min_time="$2"; shift 2 ;;
+        --time) time_basis="$2"; shift 2 ;;
+        --filter) filter="$2"; shift 2 ;;
+        -h|--help) sed -n '2,5p' "$0"; exit 0 ;;
+        *) echo "unknown option $1" >&2; exit 2 ;;
+    esac
+done
+
+"$here/install.sh"
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DFROTH_BUILD_BENCH=ON -DFROTH_BUILD_TESTS=OFF >/dev/null
+cmake --build "$build" --target froth_micro -j2
+
+results=()
+for t in $threads; do
+    out="$build/micro-${t}t.json"
+    echo "== OMP_NUM_THREADS=$t (load: $(cut -d' ' -f1-3 /proc/loadavg))" >&2
+    (cd "$build" && OMP_NUM_THREADS="$t" OMP_PROC_BIND=false ./bench/froth_micro \
+        --benchmark_filter="$filter" --benchmark_repetitions="$repetitions" \
+        --benchmark_min_time="$min_time" --benchmark_context=omp_threads="$t" \
+        --benchmark_out="$out" --benchmark_out_format=json >/dev/null)
+    results+=("$out")
+done
+python3 "$here/table.py" --time "$time_basis" "${results[@]}"

@@ -63,16 +63,19 @@ std::string format_number(double value, int precision = 4) {
 // What an evaluation records besides the forces; each level includes the one before.
 enum class Measure { nothing, statistics, stress };
 
-// A pair inside the lubrication cutoff. Each integrator fills the members it needs; the rest stay
-// uninitialised (zeroing them showed in profiles).
-template <int Dof>
+// A pair inside the lubrication cutoff. Kept compact (what each integrator derives from it lives in
+// its own array) so the pair pass streams through little memory.
 struct LubricatedPair {
   int i, j;
   Vec3 r;           // x_j - x_i (minimum image)
   double distance;  // |r|
-  Eigen::Matrix<double, Dof, Dof> self_1, self_2;  // implicit: the pair's diagonal blocks for 1 and 2
-  Eigen::Matrix<double, 2 * Dof, 1> drive;          // implicit: the imposed-flow load on (1, 2)
-  Eigen::Matrix<double, 2 * Dof, 1> force;          // explicit: drive - R_pair X' on (1, 2)
+};
+
+// What the implicit integrators keep of a lubricated pair for the stress after the solve.
+template <int Dof>
+struct PairBlocks {
+  Eigen::Matrix<double, Dof, Dof> self_1, self_2;  // the pair's diagonal blocks for 1 and 2
+  Eigen::Matrix<double, 2 * Dof, 1> drive;          // the imposed-flow load on (1, 2)
 };
 
 template <int Dof>
@@ -99,6 +102,7 @@ class DynamicsImpl final : public Dynamics::Impl {
     for (std::size_t i = 0; i < n; ++i) box_.wrap(state_.positions[i], state_.images[i], state_.lees_edwards_shift[i]);
     strain_rate_ = Mat3::Zero();
     strain_rate_(0, 1) = strain_rate_(1, 0) = 0.5 * box_.shear_rate();
+    for (const auto& law : direct_) direct_cutoff_.push_back(law->cutoff());
   }
 
   void set_external_forces(std::vector<Vec3> forces) override { external_ = std::move(forces); }
@@ -286,11 +290,7 @@ class DynamicsImpl final : public Dynamics::Impl {
       if (measure != Measure::nothing) record_statistics(p, distance);
       apply_direct_forces(p, r, distance, load, measure);
       if (lubrication_ && distance - contact_distance(p) <= case_.model.h_cut) {
-        LubricatedPair<Dof>& pair = lubricated_.emplace_back();
-        pair.i = p.i;
-        pair.j = p.j;
-        pair.r = r;
-        pair.distance = distance;
+        lubricated_.push_back({p.i, p.j, r, distance});
       }
     }
     if (!external_.empty())
@@ -306,7 +306,7 @@ class DynamicsImpl final : public Dynamics::Impl {
         far_field_.stresslet * strain_rate_ * static_cast<double>(state_.positions.size()) / box_volume(box);
   }
 
-  PairResistance<Dof> resistance_of(const LubricatedPair<Dof>& pair) const {
+  PairResistance<Dof> resistance_of(const LubricatedPair& pair) const {
     const double gap = floored_gap(pair.distance, radius_, case_.model.h_min, case_.model.gap_floor);
     return pair_resistance<Dof>(lubrication_->coefficients(pair.distance, gap), pair.r / pair.distance, strain_rate_);
   }
@@ -352,8 +352,9 @@ class DynamicsImpl final : public Dynamics::Impl {
   void apply_direct_forces(const PairIndex& p, const Vec3& r, double distance, Vector& load, Measure measure) {
     if (direct_.empty()) return;
     const Vec3 n = r / distance;
-    for (const auto& law : direct_) {
-      if (distance >= law->cutoff()) continue;
+    for (std::size_t k = 0; k < direct_.size(); ++k) {
+      if (distance >= direct_cutoff_[k]) continue;
+      const auto& law = direct_[k];
       const double magnitude = law->normal_force(distance);
       const Vec3 force_on_1 = -magnitude * n;
       load.template segment<3>(Dof * p.i) += force_on_1;
@@ -372,21 +373,24 @@ class DynamicsImpl final : public Dynamics::Impl {
     const int n = static_cast<int>(state_.positions.size());
     matrix_.set_pattern(n, lubricated_);
     const int count = static_cast<int>(lubricated_.size());
+    pair_blocks_.resize(count);
 #pragma omp parallel for schedule(static)
     for (int k = 0; k < count; ++k) {
-      auto& pair = lubricated_[k];
-      const PairResistance<Dof> block = resistance_of(pair);
-      pair.self_1 = block.matrix.template topLeftCorner<Dof, Dof>();
-      pair.self_2 = block.matrix.template bottomRightCorner<Dof, Dof>();
+      const PairResistance<Dof> block = resistance_of(lubricated_[k]);
+      PairBlocks<Dof>& kept = pair_blocks_[k];
+      kept.self_1 = block.matrix.template topLeftCorner<Dof, Dof>();
+      kept.self_2 = block.matrix.template bottomRightCorner<Dof, Dof>();
       matrix_.upper(k) = block.matrix.template topRightCorner<Dof, Dof>();
       matrix_.lower(k) = block.matrix.template bottomLeftCorner<Dof, Dof>();
-      pair.drive = block.drive;
+      kept.drive = block.drive;
     }
-    for (const auto& pair : lubricated_) {  // serial: a fixed summation order
-      matrix_.diagonal(pair.i) += pair.self_1;
-      matrix_.diagonal(pair.j) += pair.self_2;
-      load.template segment<Dof>(Dof * pair.i) += pair.drive.template head<Dof>();
-      load.template segment<Dof>(Dof * pair.j) += pair.drive.template tail<Dof>();
+    for (int k = 0; k < count; ++k) {  // serial: a fixed summation order
+      const LubricatedPair& pair = lubricated_[k];
+      const PairBlocks<Dof>& kept = pair_blocks_[k];
+      matrix_.diagonal(pair.i) += kept.self_1;
+      matrix_.diagonal(pair.j) += kept.self_2;
+      load.template segment<Dof>(Dof * pair.i) += kept.drive.template head<Dof>();
+      load.template segment<Dof>(Dof * pair.j) += kept.drive.template tail<Dof>();
     }
     for (int i = 0; i < n; ++i) {
       auto& block = matrix_.diagonal(i);
@@ -400,18 +404,21 @@ class DynamicsImpl final : public Dynamics::Impl {
   void add_resistance_forces(Vector& force, Measure measure) {
     const Vector& velocity = solution_;  // X' at the step, packed as the solver's unknowns
     const int count = static_cast<int>(lubricated_.size());
+    pair_forces_.resize(count);
 #pragma omp parallel for schedule(static)
     for (int k = 0; k < count; ++k) {
-      auto& pair = lubricated_[k];
+      const LubricatedPair& pair = lubricated_[k];
       const PairResistance<Dof> block = resistance_of(pair);
       Eigen::Matrix<double, 2 * Dof, 1> pair_velocity;
       pair_velocity << velocity.template segment<Dof>(Dof * pair.i), velocity.template segment<Dof>(Dof * pair.j);
-      pair.force.noalias() = block.drive - block.matrix * pair_velocity;
+      // lazyProduct: an unrolled fixed-size product; the default went through Eigen's general gemv (10 %).
+      pair_forces_[k] = block.drive - block.matrix.lazyProduct(pair_velocity);
     }
-    for (const auto& pair : lubricated_) {
-      force.template segment<Dof>(Dof * pair.i) += pair.force.template head<Dof>();
-      force.template segment<Dof>(Dof * pair.j) += pair.force.template tail<Dof>();
-      if (measure == Measure::stress) add_lubrication_virial(pair, pair.force.template head<3>());
+    for (int k = 0; k < count; ++k) {  // serial: a fixed summation order
+      const LubricatedPair& pair = lubricated_[k];
+      force.template segment<Dof>(Dof * pair.i) += pair_forces_[k].template head<Dof>();
+      force.template segment<Dof>(Dof * pair.j) += pair_forces_[k].template tail<Dof>();
+      if (measure == Measure::stress) add_lubrication_virial(pair, pair_forces_[k].template head<3>());
     }
     for (std::size_t i = 0; i < state_.positions.size(); ++i) {
       force.template segment<3>(Dof * i) -= far_field_.drag * velocity.template segment<3>(Dof * i);
@@ -419,7 +426,7 @@ class DynamicsImpl final : public Dynamics::Impl {
     }
   }
 
-  void add_lubrication_virial(const LubricatedPair<Dof>& pair, const Vec3& force_on_1) {
+  void add_lubrication_virial(const LubricatedPair& pair, const Vec3& force_on_1) {
     const Mat3 virial = pair.r * force_on_1.transpose();
     stress_.lubrication += virial;
     pair_virials_.push_back({pair.i, pair.j, virial});
@@ -428,9 +435,10 @@ class DynamicsImpl final : public Dynamics::Impl {
   // Force on 1 from each lubricated pair at the solved X': f_12 = drive_1 - M11 X1 - M12 X2.
   void measure_lubrication_stress(const LeesEdwardsBox& box) {
     for (std::size_t k = 0; k < lubricated_.size(); ++k) {
-      const auto& pair = lubricated_[k];
-      const Eigen::Matrix<double, Dof, 1> f1 = pair.drive.template head<Dof>() -
-                                                pair.self_1 * solution_.template segment<Dof>(Dof * pair.i) -
+      const LubricatedPair& pair = lubricated_[k];
+      const PairBlocks<Dof>& kept = pair_blocks_[k];
+      const Eigen::Matrix<double, Dof, 1> f1 = kept.drive.template head<Dof>() -
+                                                kept.self_1 * solution_.template segment<Dof>(Dof * pair.i) -
                                                 matrix_.upper(k) * solution_.template segment<Dof>(Dof * pair.j);
       add_lubrication_virial(pair, f1.template head<3>());
     }
@@ -462,13 +470,16 @@ class DynamicsImpl final : public Dynamics::Impl {
   double viscosity_;
   std::unique_ptr<LubricationModel> lubrication_;
   std::vector<std::unique_ptr<DirectForceLaw>> direct_;
+  std::vector<double> direct_cutoff_;  // per law, read once per pair
   FarFieldCoefficients far_field_;
   NeighbourList neighbours_;
   Mat3 strain_rate_;
   DynamicsState state_;
   Positions displacement_since_build_;
   std::vector<Vec3> external_;
-  std::vector<LubricatedPair<Dof>> lubricated_;
+  std::vector<LubricatedPair> lubricated_;
+  std::vector<PairBlocks<Dof>> pair_blocks_;                  // implicit integrators, per lubricated pair
+  std::vector<Eigen::Matrix<double, 2 * Dof, 1>> pair_forces_;  // `inertial`, per lubricated pair
   Vector load_;
   BlockSparseMatrix<Dof> matrix_;
   ConjugateGradient<Dof> solver_;

@@ -9,7 +9,7 @@ LeesEdwardsBox LeesEdwardsBox::open() {
 }
 
 LeesEdwardsBox::LeesEdwardsBox(const Vec3& lengths, double shear_rate)
-    : lengths_(lengths), shear_rate_(shear_rate) {}
+    : lengths_(lengths), inverse_lengths_(lengths.cwiseInverse()), shear_rate_(shear_rate) {}
 
 double LeesEdwardsBox::tilt() const {
   double t = offset_;

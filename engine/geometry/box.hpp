@@ -30,11 +30,11 @@ class LeesEdwardsBox {
   // neighbour pair per evaluation and was 4-7 % of a step as an out-of-line call.
   Vec3 minimum_image(Vec3 dx) const {
     if (!periodic_) return dx;
-    const double ny = std::nearbyint(dx.y() / lengths_.y());
+    const double ny = std::nearbyint(dx.y() * inverse_lengths_.y());
     dx.x() -= ny * offset_;
     dx.y() -= ny * lengths_.y();
-    dx.x() -= std::nearbyint(dx.x() / lengths_.x()) * lengths_.x();
-    dx.z() -= std::nearbyint(dx.z() / lengths_.z()) * lengths_.z();
+    dx.x() -= std::nearbyint(dx.x() * inverse_lengths_.x()) * lengths_.x();
+    dx.z() -= std::nearbyint(dx.z() * inverse_lengths_.z()) * lengths_.z();
     return dx;
   }
   // Brings x back into [0, L) in every direction, counting boundary crossings in `image`. A crossing
@@ -44,6 +44,7 @@ class LeesEdwardsBox {
 
  private:
   Vec3 lengths_{0, 0, 0};
+  Vec3 inverse_lengths_{0, 0, 0};  // multiplications instead of divisions in minimum_image
   double shear_rate_ = 0;
   double strain_ = 0;
   double offset_ = 0;

@@ -202,6 +202,7 @@ void register_scenario(int count, double phi) {
   add("bsr_multiply", bsr_multiply<Dof>);
   add("cg_prepare", cg_prepare<Dof>);
   add("cg_solve", cg_solve<Dof>);
+  register_step(Dof, count, phi, tail);
   // The roof at the same footprint as the product (the same cache level holds both).
   register_stream(tail, [count, phi] {
     const auto& s = scenario<Dof>(count, phi);

@@ -1,17 +1,19 @@
 #!/usr/bin/env bash
 # Builds froth_micro in its own build dir and prints the kernel table for each thread count.
 #   bench/micro/run.sh [--threads "1 2"] [--build DIR] [--repetitions R] [--min-time S]
-#                      [--time cpu|real] [--filter REGEX]
-# JSON results land in DIR/micro-<threads>t.json; configurations are cached in DIR/micro-configurations.
+#                      [--time auto|cpu|real] [--filter REGEX]
+# JSON results land in DIR/micro-<threads>t-<time>.json (table.py merges several runs: the fastest
+# repetition of each benchmark wins); configurations are cached in DIR/micro-configurations.
 set -euo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 build="$root/build-micro"
 threads="1 2"
-repetitions=3
-min_time=0.2
-time_basis=cpu
+repetitions=5
+min_time=0.1
+time_basis=auto
+tag=$(date -u +%H%M%S)
 filter=.
 while [ $# -gt 0 ]; do
     case "$1" in
@@ -32,7 +34,7 @@ cmake --build "$build" --target froth_micro -j2
 
 results=()
 for t in $threads; do
-    out="$build/micro-${t}t.json"
+    out="$build/micro-${t}t-$tag.json"
     echo "== OMP_NUM_THREADS=$t (load: $(cut -d' ' -f1-3 /proc/loadavg))" >&2
     (cd "$build" && OMP_NUM_THREADS="$t" OMP_PROC_BIND=false ./bench/froth_micro \
         --benchmark_filter="$filter" --benchmark_repetitions="$repetitions" \

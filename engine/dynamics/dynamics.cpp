@@ -116,23 +116,23 @@ class DynamicsImpl final : public Dynamics::Impl {
       report = step_inertial(dt, measure);
     } else {
       report = evaluate(state_.positions, box_, measure);
-      Positions velocity = total_velocities(state_.positions, box_);
+      total_velocities(state_.positions, box_, velocity_);
       if (integrator == "midpoint") {
         LeesEdwardsBox half_box = box_;
         half_box.advance(0.5 * dt);
-        Positions half = state_.positions;
-        for (std::size_t i = 0; i < half.size(); ++i) half[i] += 0.5 * dt * velocity[i];
-        Positions half_wrapped = half;
-        wrap_copy(half_wrapped, half_box);
-        Vector start_solution = solution_;
-        evaluate(half_wrapped, half_box, Measure::nothing);
-        velocity = total_velocities(half, half_box);
+        half_positions_ = state_.positions;
+        for (std::size_t i = 0; i < half_positions_.size(); ++i) half_positions_[i] += 0.5 * dt * velocity_[i];
+        half_wrapped_ = half_positions_;
+        wrap_copy(half_wrapped_, half_box);
+        start_solution_ = solution_;
+        evaluate(half_wrapped_, half_box, Measure::nothing);
+        total_velocities(half_positions_, half_box, velocity_);
         // The start-of-step disturbance velocities stay the reported ones (and the warm start of the
         // next step's first solve).
-        solution_.swap(start_solution);
+        solution_.swap(start_solution_);
         unpack(solution_);
       }
-      advance_positions(velocity, dt);
+      advance_positions(velocity_, dt);
     }
     ++state_.step;
     state_.time += dt;
@@ -211,13 +211,12 @@ class DynamicsImpl final : public Dynamics::Impl {
     for (Vec3& p : x) box.wrap(p, image, shift);
   }
 
-  Positions total_velocities(const Positions& x, const LeesEdwardsBox& box) const {
-    Positions v(x.size());
+  void total_velocities(const Positions& x, const LeesEdwardsBox& box, Positions& v) const {
+    v.resize(x.size());
     for (std::size_t i = 0; i < x.size(); ++i) {
       const Vec3 disturbance = solution_.template segment<3>(Dof * i);
       v[i] = disturbance + Vec3(box.shear_rate() * x[i].y(), 0, 0);
     }
-    return v;
   }
 
   void advance_positions(const Positions& velocity, double dt) {
@@ -478,6 +477,9 @@ class DynamicsImpl final : public Dynamics::Impl {
   Positions displacement_since_build_;
   std::vector<Vec3> external_;
   std::vector<LubricatedPair> lubricated_;
+  // Scratch reused every step (fresh allocations of these sizes are page-faulted in each time).
+  Positions velocity_, half_positions_, half_wrapped_;
+  Vector start_solution_, force_;
   std::vector<PairBlocks<Dof>> pair_blocks_;                  // implicit integrators, per lubricated pair
   std::vector<Eigen::Matrix<double, 2 * Dof, 1>> pair_forces_;  // `inertial`, per lubricated pair
   Vector load_;
@@ -495,9 +497,11 @@ SolveReport DynamicsImpl<Dof>::step_inertial(double dt, Measure measure) {
   // Forces at (x, U') with U' the current disturbance velocities: F = b - R X'.
   const double mass = case_.run.density * sphere_volume(radius_);  // monodisperse: one mass
   const double moment = 0.4 * mass * radius_ * radius_;
-  auto acceleration = [&](Measure level) {
+  // Into force_, then swapped into inertial_acceleration_: no allocation per step.
+  auto update_acceleration = [&](Measure level) {
     update_neighbours(state_.positions, box_);
-    Vector force = Vector::Zero(Dof * state_.positions.size());
+    Vector& force = force_;
+    force.setZero(Dof * state_.positions.size());
     collect_pairs(state_.positions, box_, force, level);
     solution_.resize(force.size());
     for (std::size_t i = 0; i < state_.positions.size(); ++i) {
@@ -513,16 +517,16 @@ SolveReport DynamicsImpl<Dof>::step_inertial(double dt, Measure measure) {
       force(Dof * i) -= box_.shear_rate() * state_.velocities[i].y();
       if constexpr (Dof == 6) force.template segment<3>(Dof * i + 3) /= moment;
     }
-    return force;
+    inertial_acceleration_.swap(force);
   };
-  if (inertial_acceleration_.size() == 0) inertial_acceleration_ = acceleration(Measure::nothing);
+  if (inertial_acceleration_.size() == 0) update_acceleration(Measure::nothing);
   // Half kick, drift, force at the new positions, half kick.
   half_kick(dt);
-  Positions velocity(state_.positions.size());
-  for (std::size_t i = 0; i < velocity.size(); ++i)
-    velocity[i] = state_.velocities[i] + Vec3(box_.shear_rate() * state_.positions[i].y(), 0, 0);
-  advance_positions(velocity, dt);
-  inertial_acceleration_ = acceleration(measure);
+  velocity_.resize(state_.positions.size());
+  for (std::size_t i = 0; i < velocity_.size(); ++i)
+    velocity_[i] = state_.velocities[i] + Vec3(box_.shear_rate() * state_.positions[i].y(), 0, 0);
+  advance_positions(velocity_, dt);
+  update_acceleration(measure);
   half_kick(dt);
   SolveReport report;
   report.converged = true;

@@ -110,10 +110,13 @@ inline ::testing::AssertionResult failed_precisely(const Json& result) {
   return ::testing::AssertionSuccess() << reason;
 }
 
-// Either verdict, for combinations whose outcome the physics does not fix in advance.
-inline ::testing::AssertionResult sensible_or_precise(const Json& result, Range range) {
-  if (result.value("status", "") == "failed") return failed_precisely(result);
-  return ran_to_sensible_viscosity(result, range);
+// Either verdict, for combinations whose outcome the physics does not fix in advance. Which one it
+// was is recorded as a test property (`--gtest_output=json` lists them) for docs/stability.md.
+inline ::testing::AssertionResult sensible_or_precise(const Json& result, Range range, const std::string& label) {
+  const bool failed = result.value("status", "") == "failed";
+  ::testing::Test::RecordProperty(label, failed ? "failed: " + result["reason"].get<std::string>()
+                                                : "eta_r " + result["eta_r"].dump());
+  return failed ? failed_precisely(result) : ran_to_sensible_viscosity(result, range);
 }
 
 // Mass and the squeeze coefficient at the gap floor for the inertial stability estimate (physics.md 3):

@@ -38,9 +38,10 @@ std::vector<Vec3> touching_lattice(int n) {
 
 const char* const kinds[] = {"bubble", "sphere"};
 
-// The inertial integrator's estimate (physics.md 3): stable for dt below m / a_sq(h_min). Velocity
-// Verlet damps a drag mode of rate k (= lambda / m) only while k dt < 4; the stiffest mode of a chain
-// of pairs held at the gap floor has lambda = 4 a_sq(h_min), hence dt < m / a_sq(h_min).
+// The inertial integrator's estimate (physics.md 3): stable for dt below m / a_sq(h_min). Its Verlet
+// takes the drag from the half-kicked velocities, so a drag mode of rate k = lambda / m maps
+// v(n+3/2) = (1 - k dt) v(n+1/2): stable while k dt < 2. A pair held at the gap floor has
+// lambda = 2 a_sq(h_min) + R0, hence dt < 2 m / (2 a_sq + R0), about m / a_sq(h_min).
 double inertial_dt_limit(double density, double h_min_over_a = 0.01) {
   return particle_mass(density) / sphere_squeeze_at(h_min_over_a);
 }
@@ -58,7 +59,7 @@ TEST(ExtremeCases, DenseSuspensionsAtPhiHalfAndPointFiftyFiveRun) {
 TEST(ExtremeCases, GapFloorDownToOneTenThousandthOfTheRadius) {
   for (const char* kind : kinds) {
     const Json result = run_case(small_case(kind, 0.45, count, {{"model", {{"h_min", 1e-4 * radius}}}}));
-    EXPECT_TRUE(sensible_or_precise(result, suspension_range(kind, 0.45))) << kind;
+    EXPECT_TRUE(sensible_or_precise(result, suspension_range(kind, 0.45), std::string(kind) + " h_min 1e-4 a")) << kind;
   }
   // a_sq grows as 1 / h_min: the inertial limit drops to m / a_sq(1e-4 a), far below dt = 0.001.
   ASSERT_LT(inertial_dt_limit(1, 1e-4), 0.1 * 0.001);
@@ -77,14 +78,18 @@ TEST(ExtremeCases, InertialessIntegratorsRunAtTwiceThePapersTimeStep) {
 }
 
 TEST(ExtremeCases, InertialSpheresFailAboveTheirStabilityLimitAndRunBelowIt) {
-  const double limit = inertial_dt_limit(1);  // 1.5e-3 at a = 0.6, mu = 2, density 1
-  for (double dt : {0.004, 1.3 * limit}) {
-    const Json result = run_case(small_case("sphere", 0.45, count, {{"run", {{"dt", dt}, {"integrator", "inertial"}, {"strain", 0.3}}}}));
-    EXPECT_TRUE(failed_precisely(result)) << "dt " << dt << " limit " << limit;
+  const auto inertial = [](double dt, double density) {
+    return run_case(small_case("sphere", 0.45, count,
+                               {{"run", {{"dt", dt}, {"integrator", "inertial"}, {"density", density}, {"strain", 0.3}}}}));
+  };
+  EXPECT_TRUE(failed_precisely(inertial(0.004, 1))) << "dt 0.004 at density 1";
+  // The limit is proportional to the mass: 1.5e-3 at density 1, 3.8e-4 at 0.25 (a = 0.6, mu = 2).
+  for (double density : {1.0, 0.25}) {
+    const double limit = inertial_dt_limit(density);
+    EXPECT_TRUE(failed_precisely(inertial(1.3 * limit, density))) << "density " << density << " limit " << limit;
+    EXPECT_TRUE(ran_to_sensible_viscosity(inertial(0.8 * limit, density), suspension_range("sphere", 0.45)))
+        << "density " << density << " limit " << limit;
   }
-  const Json stable = run_case(
-      small_case("sphere", 0.45, count, {{"run", {{"dt", 0.8 * limit}, {"integrator", "inertial"}, {"strain", 0.3}}}}));
-  EXPECT_TRUE(ran_to_sensible_viscosity(stable, suspension_range("sphere", 0.45))) << "dt " << 0.8 * limit;
 }
 
 TEST(ExtremeCases, InertialBubblesRunAtFourTimesThePapersTimeStep) {
@@ -99,14 +104,14 @@ TEST(ExtremeCases, InertialBubblesRunAtFourTimesThePapersTimeStep) {
 TEST(ExtremeCases, ElasticModulusZeroAndTenThousand) {
   for (double E : {0.0, 1e4}) {
     const Json result = run_case(small_case("bubble", 0.45, count, {{"model", {{"elastic", {{"E", E}}}}}}));
-    EXPECT_TRUE(sensible_or_precise(result, suspension_range("bubble", 0.45))) << "E " << E;
+    EXPECT_TRUE(sensible_or_precise(result, suspension_range("bubble", 0.45), "E " + std::to_string(E))) << "E " << E;
   }
 }
 
 TEST(ExtremeCases, LennardJonesDepthZeroAndPointOne) {
   for (double epsilon : {0.0, 0.1}) {
     const Json result = run_case(small_case("bubble", 0.45, count, {{"model", {{"lj", {{"epsilon", epsilon}}}}}}));
-    EXPECT_TRUE(sensible_or_precise(result, suspension_range("bubble", 0.45))) << "epsilon " << epsilon;
+    EXPECT_TRUE(sensible_or_precise(result, suspension_range("bubble", 0.45), "epsilon " + std::to_string(epsilon))) << "epsilon " << epsilon;
   }
 }
 
@@ -114,7 +119,7 @@ TEST(ExtremeCases, LennardJonesRangeFromPointTwoToOneDiameter) {
   // sigma 0.2 d lets bubbles interpenetrate (its repulsion starts inside 0.23 d): cut short at 0.5 d.
   for (const Json& lj : {Json{{"sigma", 0.2 * diameter}, {"cutoff", 0.5 * diameter}}, Json{{"sigma", 1.0 * diameter}}}) {
     const Json result = run_case(small_case("bubble", 0.45, count, {{"model", {{"lj", lj}}}}));
-    EXPECT_TRUE(sensible_or_precise(result, suspension_range("bubble", 0.45))) << lj.dump();
+    EXPECT_TRUE(sensible_or_precise(result, suspension_range("bubble", 0.45), "lj " + lj.dump())) << lj.dump();
   }
 }
 
@@ -124,7 +129,7 @@ TEST(ExtremeCases, ShearRatesFromOneHundredthToTen) {
     for (double rate : {0.01, 10.0}) {
       const Json result = run_case(
           small_case(kind, 0.45, count, {{"flow", {{"shear_rate", rate}}}, {"run", {{"dt", 0.001 / rate}}}}));
-      EXPECT_TRUE(sensible_or_precise(result, suspension_range(kind, 0.45))) << kind << " gdot " << rate;
+      EXPECT_TRUE(sensible_or_precise(result, suspension_range(kind, 0.45), std::string(kind) + " gdot " + std::to_string(rate))) << kind << " gdot " << rate;
     }
 }
 
@@ -160,7 +165,7 @@ TEST(ExtremeCases, ExactlyTouchingLatticeRunsOrFailsPrecisely) {
   for (const char* kind : kinds)
     for (const char* integrator : {"euler", "midpoint"}) {
       const Json result = run_case(inline_case(kind, touching_lattice(n), n * diameter, {{"run", {{"integrator", integrator}}}}));
-      EXPECT_TRUE(sensible_or_precise(result, suspension_range(kind, phi))) << kind << " " << integrator;
+      EXPECT_TRUE(sensible_or_precise(result, suspension_range(kind, phi), std::string(kind) + " lattice " + integrator)) << kind << " " << integrator;
     }
 }
 
@@ -188,4 +193,35 @@ TEST(ExtremeCases, DeepInputOverlapNamesThePairAndTheLimit) {
               std::string::npos)
         << result["reason"];
   }
+}
+
+// Engine defects found here (issue 7), kept as failing tests for the lead (engine/scenes, engine/dynamics).
+
+// DISABLED: a run that fails after it has steady samples still reports the eta_r of those samples
+// (here 2.31 with status failed at strain 0.3), so result.json pairs `status: failed` with a number;
+// shear.cpp's finish() fills eta_r from the samples whatever the status. The database keeps it only
+// in cases.failed_result, but `froth run` users read it. Expected: eta_r null when status is failed.
+TEST(ExtremeCases, DISABLED_RunThatFailsAfterSteadySamplesReportsNoViscosity) {
+  const Json result = run_case(small_case(
+      "bubble", 0.45, count,
+      {{"run", {{"strain", 1}, {"steady_from", 0}, {"sample_every", 1}, {"dt", 0.06}, {"integrator", "inertial"}}}}));
+  ASSERT_EQ(result["status"], "failed");  // overlap rule at strain 0.3
+  EXPECT_TRUE(std::regex_match(result["reason"].get<std::string>(), overlap_reason)) << result["reason"];
+  EXPECT_TRUE(result["eta_r"].is_null()) << result["eta_r"];
+  EXPECT_TRUE(result["eta_r_stderr"].is_null()) << result["eta_r_stderr"];
+}
+
+// DISABLED: with the overlap rule off (run.max_overlap_distance 0) a blown-up inertial run is
+// reported `ok` with eta_r ~1.5e10 (bubbles, dt 0.2, 50x their limit), and a blown-up sphere run
+// fails as "particles 3 and 6 coincide (centre distance below 1e-9 a) at step 3", a symptom of
+// positions gone non-finite, not of coincident input. Expected: a failure naming the instability
+// (e.g. a disturbance velocity above some multiple of gdot L, or non-finite positions at step N).
+TEST(ExtremeCases, DISABLED_BlownUpRunWithoutTheOverlapRuleFailsAsAnInstability) {
+  const Json bubbles = run_case(small_case(
+      "bubble", 0.45, count, {{"run", {{"strain", 2}, {"dt", 0.2}, {"integrator", "inertial"}, {"max_overlap_distance", 0}}}}));
+  EXPECT_TRUE(failed_precisely(bubbles)) << bubbles["eta_r"];
+  const Json spheres = run_case(small_case(
+      "sphere", 0.45, count, {{"run", {{"strain", 1}, {"dt", 0.01}, {"integrator", "inertial"}, {"max_overlap_distance", 0}}}}));
+  ASSERT_TRUE(failed_precisely(spheres));
+  EXPECT_FALSE(std::regex_match(spheres["reason"].get<std::string>(), coincide_reason)) << spheres["reason"];
 }

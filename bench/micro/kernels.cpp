@@ -185,7 +185,7 @@ void cg_solve(benchmark::State& state, int count, double phi) {
   Cost per_iteration = iteration_cost<Dof>(count, static_cast<double>(s.matrix.stored_blocks()));
   const double iterations = last.iterations;
   report(state, {per_iteration.items * iterations, per_iteration.bytes * iterations, per_iteration.flops * iterations});
-  state.counters["iterations"] = iterations;
+  state.counters["cg_iterations"] = iterations;
 }
 
 template <int Dof>

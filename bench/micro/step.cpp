@@ -21,7 +21,7 @@ void dynamics_step(benchmark::State& state, int count, double phi) {
   state.counters["items"] = count;
   state.counters["bytes_per_item"] = 0;
   state.counters["flops_per_item"] = 0;
-  state.counters["iterations"] = iterations / static_cast<double>(state.iterations());
+  state.counters["cg_iterations_per_step"] = iterations / static_cast<double>(state.iterations());
   state.counters["neighbour_rebuilds"] = static_cast<double>(dynamics.neighbour_rebuilds());
 }
 

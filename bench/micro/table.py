@@ -90,7 +90,7 @@ def table(best, threads, basis):
         print("\n| solve (from zero, tol 1e-6) | iterations | ms per solve |")
         print("|---|---|---|")
         for name, run in solves:
-            print(f"| {name[len('cg_solve/'):]} | {run['b']['iterations']:.0f} | {run['seconds'] * 1e3:.2f} |")
+            print(f"| {name[len('cg_solve/'):]} | {run['b']['cg_iterations']:.0f} | {run['seconds'] * 1e3:.2f} |")
 
 
 def main():

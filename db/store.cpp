@@ -333,7 +333,8 @@ GROUP BY k.campaign_id ORDER BY k.campaign_id)sql");
 std::vector<CaseOutcome> campaign_outcomes(const Database& database, std::int64_t campaign_id) {
   auto select = database.prepare(R"sql(
 SELECT c.case_id, m.user_case, c.resolved, m.sweep_index, m.replica, c.status, r.eta_r, r.eta_r_stderr,
-  c.error
+  c.error, r.cpu_seconds, r.wall_seconds, r.steps, r.solver_iterations_mean,
+  json_extract(r.result, '$.solver.iterations_total')  -- from the JSON: no migration, old files still read
 FROM campaign_cases m JOIN cases c USING (case_id) LEFT JOIN results r USING (case_id)
 WHERE m.campaign_id = ? ORDER BY m.position)sql");
   select.bind(1, campaign_id);
@@ -349,6 +350,11 @@ WHERE m.campaign_id = ? ORDER BY m.position)sql");
     outcome.eta_r = select.optional_real(6);
     outcome.eta_r_stderr = select.optional_real(7);
     outcome.error = select.optional_text(8);
+    outcome.cpu_seconds = select.optional_real(9);
+    outcome.wall_seconds = select.optional_real(10);
+    outcome.steps = select.optional_real(11);
+    outcome.solver_iterations_mean = select.optional_real(12);
+    outcome.solver_iterations_total = select.optional_real(13);
     outcomes.push_back(std::move(outcome));
   }
   return outcomes;

@@ -100,6 +100,8 @@ struct CaseOutcome {
   CaseStatus status = CaseStatus::queued;
   std::optional<double> eta_r, eta_r_stderr;
   std::optional<std::string> error;
+  // What the result cost, as the worker measured it (results columns of the same names).
+  std::optional<double> cpu_seconds, wall_seconds, steps, solver_iterations_mean, solver_iterations_total;
 };
 std::vector<CaseOutcome> campaign_outcomes(const Database& database, std::int64_t campaign_id);
 

@@ -1,15 +1,17 @@
 #include "sweep/campaign.hpp"
 
+#include <algorithm>
 #include <map>
 #include <set>
 #include <sstream>
 
 #include "engine/case/case.hpp"
+#include "sweep/tradeoff.hpp"
 
 namespace froth::sweep {
 namespace {
 
-const std::set<std::string> campaign_keys = {"name", "description", "base", "sweeps", "replicas", "fit"};
+const std::set<std::string> campaign_keys = {"name", "description", "base", "sweeps", "replicas", "fit", "reference"};
 
 std::string quoted(const std::string& key) { return "[\"" + key + "\"]"; }
 
@@ -75,6 +77,72 @@ std::string describe_choices(const ExpandedCase& expanded, const Campaign& campa
   return text.str();
 }
 
+bool is_dotted_path(const std::string& path) {
+  return !path.empty() && path.front() != '.' && path.back() != '.' && path.find("..") == std::string::npos;
+}
+
+// "reference": {"system": [paths], "sweeps": [0, 1, ...]}: the leading entries hold the references,
+// so a knob setting equal to a reference is recorded (deduplicated) as the reference.
+ReferenceSpec parse_reference(const Json& block, const std::vector<std::vector<SweepAxis>>& sweeps) {
+  if (!block.is_object())
+    throw CampaignError("reference", "must be an object {\"system\": [paths], \"sweeps\": [0, ...]}");
+  for (const auto& [key, value] : block.items())
+    if (key != "system" && key != "sweeps") throw CampaignError("reference." + key, "unknown key (expected system, sweeps)");
+  ReferenceSpec spec;
+  const Json* system = block.contains("system") ? &block["system"] : nullptr;
+  if (!system || !system->is_array() || system->empty())
+    throw CampaignError("reference.system", "required: a non-empty array of dotted paths, e.g. [\"particles.kind\", \"particles.phi\"]");
+  for (std::size_t i = 0; i < system->size(); ++i) {
+    const Json& path = (*system)[i];
+    const std::string at = "reference.system[" + std::to_string(i) + "]";
+    if (!path.is_string() || !is_dotted_path(path.get<std::string>())) throw CampaignError(at, "not a dotted path into the case");
+    if (std::find(spec.system.begin(), spec.system.end(), path.get<std::string>()) != spec.system.end())
+      throw CampaignError(at, "repeated");
+    spec.system.push_back(path);
+  }
+  const Json* entries = block.contains("sweeps") ? &block["sweeps"] : nullptr;
+  if (!entries || !entries->is_array() || entries->empty())
+    throw CampaignError("reference.sweeps", "required: the indices of the sweep entries holding the reference cases, e.g. [0]");
+  for (std::size_t i = 0; i < entries->size(); ++i) {
+    const Json& index = (*entries)[i];
+    if (!index.is_number_integer() || index.get<std::int64_t>() != static_cast<std::int64_t>(i))
+      throw CampaignError("reference.sweeps[" + std::to_string(i) + "]",
+                          "the reference entries must be the first entries of sweeps, in order (expected " +
+                              std::to_string(i) + ", got " + index.dump() + ")");
+  }
+  spec.sweeps = static_cast<int>(entries->size());
+  if (spec.sweeps >= static_cast<int>(sweeps.size()))
+    throw CampaignError("reference.sweeps", "leaves no sweep entry to vary a knob");
+  for (std::size_t entry = static_cast<std::size_t>(spec.sweeps); entry < sweeps.size(); ++entry) {
+    const bool varies_a_knob = std::any_of(sweeps[entry].begin(), sweeps[entry].end(), [&](const SweepAxis& axis) {
+      return std::find(spec.system.begin(), spec.system.end(), axis.path) == spec.system.end();
+    });
+    if (!varies_a_knob)
+      throw CampaignError("sweeps[" + std::to_string(entry) + "]",
+                          "varies no knob: every axis is a reference.system path (a reference case belongs in the reference entries)");
+  }
+  return spec;
+}
+
+// Before anything runs: every system the cases form must find its one reference case.
+void check_reference_fits(const Campaign& campaign, const std::vector<ResolvedCase>& cases) {
+  std::vector<db::CaseOutcome> outcomes;
+  for (const ResolvedCase& c : cases) {
+    db::CaseOutcome outcome;
+    outcome.case_id = c.case_id;
+    outcome.user_case = c.expanded.user_case;
+    outcome.resolved = c.resolved;
+    outcome.sweep_index = c.expanded.sweep_index;
+    outcome.replica = c.expanded.replica;
+    outcomes.push_back(std::move(outcome));
+  }
+  try {
+    build_tradeoff(campaign, outcomes);
+  } catch (const ReferenceError& error) {
+    throw CampaignError("reference", error.what());
+  }
+}
+
 }  // namespace
 
 const Json* find_at_path(const Json& root, const std::string& dotted) {
@@ -99,7 +167,7 @@ Campaign parse_campaign(const Json& definition) {
   if (!definition.is_object()) throw CampaignError("", "a campaign is a JSON object");
   for (const auto& [key, value] : definition.items())
     if (!campaign_keys.contains(key))
-      throw CampaignError(key, "unknown key (expected name, description, base, sweeps, replicas, fit)");
+      throw CampaignError(key, "unknown key (expected name, description, base, sweeps, replicas, fit, reference)");
   Campaign campaign;
   campaign.definition = definition;
   if (!definition.contains("name") || !definition["name"].is_string() ||
@@ -137,6 +205,7 @@ Campaign parse_campaign(const Json& definition) {
       throw CampaignError("fit.x", "required: the dotted path of the abscissa, e.g. \"particles.phi\"");
     campaign.fit_x = fit["x"];
   }
+  if (definition.contains("reference")) campaign.reference = parse_reference(definition["reference"], campaign.sweeps);
   return campaign;
 }
 
@@ -226,6 +295,7 @@ std::vector<ResolvedCase> expand_and_resolve(const Campaign& campaign, const Cas
     for (const std::string& error : errors) all += (all.empty() ? "" : "\n") + error;
     throw CampaignError("", all);
   }
+  if (campaign.reference) check_reference_fits(campaign, resolved_cases);
   return resolved_cases;
 }
 

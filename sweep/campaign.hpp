@@ -28,6 +28,14 @@ struct SweepAxis {
   std::vector<Json> values;
 };
 
+// The fidelity study's reference (docs/campaigns.md, "Reference and knobs"): the resolved values at
+// `system` paths identify a system; the entries `sweeps` (the first ones of the campaign) hold each
+// system's reference case; every other entry varies one knob, its axes outside `system`.
+struct ReferenceSpec {
+  std::vector<std::string> system;  // dotted paths into the resolved case
+  int sweeps = 0;                   // the first this-many sweep entries are the reference entries
+};
+
 struct Campaign {
   std::string name;
   std::string description;
@@ -35,6 +43,7 @@ struct Campaign {
   std::vector<std::vector<SweepAxis>> sweeps;  // each: a Cartesian product of its axes
   int replicas = 1;
   std::optional<std::string> fit_x;  // dotted path of the fit's abscissa
+  std::optional<ReferenceSpec> reference;
   Json definition;                   // as given
 };
 

@@ -1,5 +1,6 @@
 #include "engine/dynamics/dynamics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -24,6 +25,7 @@ class Dynamics::Impl {
   virtual ~Impl() = default;
   virtual void set_external_forces(std::vector<Vec3> forces) = 0;
   virtual SolveReport step(bool measure_stress) = 0;
+  virtual const std::vector<SolveReport>& step_solves() const = 0;
   virtual const Positions& positions() const = 0;
   virtual const Positions& velocities() const = 0;
   virtual const Positions& spins() const = 0;
@@ -111,6 +113,7 @@ class DynamicsImpl final : public Dynamics::Impl {
     const double dt = case_.run.dt;
     const std::string& integrator = case_.run.integrator;
     const Measure measure = measure_stress ? Measure::stress : Measure::statistics;
+    step_solves_.clear();
     SolveReport report;
     if (integrator == "inertial") {
       report = step_inertial(dt, measure);
@@ -139,6 +142,7 @@ class DynamicsImpl final : public Dynamics::Impl {
     return report;
   }
 
+  const std::vector<SolveReport>& step_solves() const override { return step_solves_; }
   const Positions& positions() const override { return state_.positions; }
   const Positions& velocities() const override { return state_.velocities; }
   const Positions& spins() const override { return state_.spins; }
@@ -255,6 +259,7 @@ class DynamicsImpl final : public Dynamics::Impl {
     if (solution_.size() != load_.size()) solution_ = Vector::Zero(load_.size());
     const SolveReport report =
         solver_.solve(matrix_, load_, solution_, case_.solver.tolerance, case_.solver.max_iterations);
+    step_solves_.push_back(report);
     check_solve(report, box);
     unpack(solution_);
     if (measure == Measure::stress) measure_lubrication_stress(box);
@@ -404,6 +409,7 @@ class DynamicsImpl final : public Dynamics::Impl {
     const Vector& velocity = solution_;  // X' at the step, packed as the solver's unknowns
     const int count = static_cast<int>(lubricated_.size());
     pair_forces_.resize(count);
+    squeeze_stiffness_.resize(count);
 #pragma omp parallel for schedule(static)
     for (int k = 0; k < count; ++k) {
       const LubricatedPair& pair = lubricated_[k];
@@ -412,6 +418,7 @@ class DynamicsImpl final : public Dynamics::Impl {
       pair_velocity << velocity.template segment<Dof>(Dof * pair.i), velocity.template segment<Dof>(Dof * pair.j);
       // lazyProduct: an unrolled fixed-size product; the default went through Eigen's general gemv (10 %).
       pair_forces_[k] = block.drive - block.matrix.lazyProduct(pair_velocity);
+      squeeze_stiffness_[k] = squeeze_mode_stiffness(block.matrix, pair.r / pair.distance);
     }
     for (int k = 0; k < count; ++k) {  // serial: a fixed summation order
       const LubricatedPair& pair = lubricated_[k];
@@ -423,6 +430,40 @@ class DynamicsImpl final : public Dynamics::Impl {
       force.template segment<3>(Dof * i) -= far_field_.drag * velocity.template segment<3>(Dof * i);
       if constexpr (Dof == 6) force.template segment<3>(Dof * i + 3) -= far_field_.spin * velocity.template segment<3>(Dof * i + 3);
     }
+  }
+
+  void check_finite_forces(const Vector& force) const {
+    if (force.allFinite()) return;
+    Eigen::Index first = 0;
+    while (std::isfinite(force(first))) ++first;
+    throw SimulationFailure("non-finite force on particle " + std::to_string(first / Dof) + " at step " +
+                            std::to_string(state_.step) + ", strain " + format_number(box_.strain()));
+  }
+
+  // Rayleigh quotient of the pair's resistance for the squeeze mode v = (n, 0, -n, 0) / sqrt 2, a
+  // lower bound on the largest eigenvalue of R: with the far-field drag added, k dt > 2 m makes velocity
+  // Verlet's drag step v <- (1 - k dt / m) v grow without bound (docs/stability.md).
+  static double squeeze_mode_stiffness(const Eigen::Matrix<double, 2 * Dof, 2 * Dof>& m, const Vec3& n) {
+    const double self = n.dot(m.template block<3, 3>(0, 0) * n) + n.dot(m.template block<3, 3>(Dof, Dof) * n);
+    const double cross = n.dot(m.template block<3, 3>(0, Dof) * n) + n.dot(m.template block<3, 3>(Dof, 0) * n);
+    return 0.5 * (self - cross);
+  }
+
+  // Fails when the explicit step is certainly unstable, naming the pair, before the run blows up into
+  // a symptom (overlaps, coincident or non-finite positions).
+  void check_explicit_stability(double dt, double mass) const {
+    if (squeeze_stiffness_.empty()) return;
+    const auto stiffest = std::max_element(squeeze_stiffness_.begin(), squeeze_stiffness_.end());
+    const double stiffness = *stiffest + far_field_.drag;
+    if (dt * stiffness < 2 * mass) return;
+    const LubricatedPair& pair = lubricated_[stiffest - squeeze_stiffness_.begin()];
+    const double gap = pair.distance - radii_[pair.i] - radii_[pair.j];
+    throw SimulationFailure("inertial step unstable at step " + std::to_string(state_.step) + ", strain " +
+                            format_number(box_.strain()) + ": run.dt " + format_number(dt) +
+                            " exceeds the limit 2 m / k = " + format_number(2 * mass / stiffness, 3) +
+                            " of the squeeze mode of particles " + std::to_string(pair.i) + " and " +
+                            std::to_string(pair.j) + " (gap " + format_number(gap / radius_, 3) +
+                            " a); reduce run.dt or raise model.h_min");
   }
 
   void add_lubrication_virial(const LubricatedPair& pair, const Vec3& force_on_1) {
@@ -477,11 +518,13 @@ class DynamicsImpl final : public Dynamics::Impl {
   Positions displacement_since_build_;
   std::vector<Vec3> external_;
   std::vector<LubricatedPair> lubricated_;
+  std::vector<SolveReport> step_solves_;
   // Scratch reused every step (fresh allocations of these sizes are page-faulted in each time).
   Positions velocity_, half_positions_, half_wrapped_;
   Vector start_solution_, force_;
   std::vector<PairBlocks<Dof>> pair_blocks_;                  // implicit integrators, per lubricated pair
   std::vector<Eigen::Matrix<double, 2 * Dof, 1>> pair_forces_;  // `inertial`, per lubricated pair
+  std::vector<double> squeeze_stiffness_;                      // `inertial`, per lubricated pair
   Vector load_;
   BlockSparseMatrix<Dof> matrix_;
   ConjugateGradient<Dof> solver_;
@@ -509,7 +552,8 @@ SolveReport DynamicsImpl<Dof>::step_inertial(double dt, Measure measure) {
       if constexpr (Dof == 6) solution_.template segment<3>(Dof * i + 3) = state_.spins[i];
     }
     add_resistance_forces(force, level);
-    if (!force.allFinite()) throw SimulationFailure("non-finite forces at step " + std::to_string(state_.step));
+    check_explicit_stability(dt, mass);
+    check_finite_forces(force);
     if (level == Measure::stress) finish_stress(box_);
     // Disturbance velocity changes also because the particle samples u_inf at a moving y.
     for (std::size_t i = 0; i < state_.positions.size(); ++i) {
@@ -548,6 +592,7 @@ Dynamics& Dynamics::operator=(Dynamics&&) noexcept = default;
 
 void Dynamics::set_external_forces(std::vector<Vec3> forces) { impl_->set_external_forces(std::move(forces)); }
 SolveReport Dynamics::step(bool measure_stress) { return impl_->step(measure_stress); }
+const std::vector<SolveReport>& Dynamics::step_solves() const { return impl_->step_solves(); }
 const Positions& Dynamics::positions() const { return impl_->positions(); }
 const Positions& Dynamics::velocities() const { return impl_->velocities(); }
 const Positions& Dynamics::spins() const { return impl_->spins(); }

@@ -64,6 +64,8 @@ class Dynamics {
   // sample it every few steps). Throws SimulationFailure on non-finite values or a solver that did not
   // converge.
   SolveReport step(bool measure_stress = true);
+  // Every solve of the last step, in order: one for `euler`, two for `midpoint`, none for `inertial`.
+  const std::vector<SolveReport>& step_solves() const;
 
   const Positions& positions() const;
   const Positions& velocities() const;  // disturbance velocities U' (at the step start)

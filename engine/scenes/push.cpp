@@ -237,7 +237,8 @@ Json run_push_scene(const Case& c, const RunContext& context) {
       if (dynamics.step_count() >= max_push_steps)
         throw SimulationFailure("the pushed bubbles did not pass the gate in " + std::to_string(max_push_steps) +
                                 " steps (set scene_params.duration)");
-      solver.add(dynamics.step());
+      dynamics.step();
+      for (const SolveReport& solve : dynamics.step_solves()) solver.add(solve);
       overlaps.add(dynamics.pair_statistics(), c.particles.radius);
       geometry = measure.measure(dynamics);
       log.observe(dynamics, geometry);

@@ -113,7 +113,8 @@ class ShearRun {
     const bool framing = trajectory_ && step % case_.output.trajectory_every == 0;
     std::optional<FrameCapture> frame;
     if (framing) frame = capture();
-    solver_.add(dynamics_->step(/*measure_stress=*/sampling || framing));
+    dynamics_->step(/*measure_stress=*/sampling || framing);
+    for (const SolveReport& solve : dynamics_->step_solves()) solver_.add(solve);
     if (sampling) record_sample(strain);
     if (frame) write_frame(*frame);
     const std::int64_t done = dynamics_->step_count();
@@ -248,6 +249,13 @@ class ShearRun {
     if (result_["status"] == "ok" && !std::isfinite(estimate.eta_r)) {
       result_["status"] = "failed";
       result_["reason"] = "no steady samples: eta_r undefined (run.steady_from >= run.strain?)";
+    }
+    // A failed run has no viscosity: samples taken before the failure may be the instability's onset.
+    // The series stays, for diagnosis.
+    if (result_["status"] == "failed") {
+      result_["eta_r"] = nullptr;
+      result_["eta_r_stderr"] = nullptr;
+      for (auto& [name, value] : result_["eta_r_parts"].items()) value = nullptr;
     }
     return result_;
   }

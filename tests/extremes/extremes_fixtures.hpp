@@ -32,13 +32,18 @@ inline const std::regex solver_reason = reason_pattern(std::string(R"(solver did
                                                        number + ", residual " + number);
 inline const std::regex nonfinite_system_reason =
     reason_pattern(std::string(R"(non-finite values in the hydrodynamic system at step \d+, strain )") + number);
-// Names the step only (not the particle or strain): the least precise reason the engine has.
-inline const std::regex nonfinite_forces_reason = reason_pattern(R"(non-finite forces at step \d+)");
+inline const std::regex nonfinite_forces_reason =
+    reason_pattern(std::string(R"(non-finite force on particle \d+ at step \d+, strain )") + number);
+// The explicit integrator's certain instability: names the step, strain, the limit and the pair.
+inline const std::regex unstable_step_reason = reason_pattern(
+    std::string(R"(inertial step unstable at step \d+, strain )") + number + ": run\\.dt " + number +
+    " exceeds the limit 2 m / k = " + number + R"( of the squeeze mode of particles \d+ and \d+ \(gap )" + number +
+    R"( a\); reduce run\.dt or raise model\.h_min)");
 inline const std::regex nonfinite_stress_reason = reason_pattern(std::string("non-finite stress at strain ") + number);
 
 inline bool is_precise_reason(const std::string& reason) {
   for (const std::regex* pattern : {&overlap_reason, &coincide_reason, &solver_reason, &nonfinite_system_reason,
-                                    &nonfinite_forces_reason, &nonfinite_stress_reason})
+                                    &nonfinite_forces_reason, &nonfinite_stress_reason, &unstable_step_reason})
     if (std::regex_match(reason, *pattern)) return true;
   return false;
 }

@@ -195,33 +195,32 @@ TEST(ExtremeCases, DeepInputOverlapNamesThePairAndTheLimit) {
   }
 }
 
-// Engine defects found here (issue 7), kept as failing tests for the lead (engine/scenes, engine/dynamics).
+// Engine defects found here (issue 7), now fixed; the tests keep them fixed.
 
-// DISABLED: a run that fails after it has steady samples still reports the eta_r of those samples
-// (here 2.31 with status failed at strain 0.3), so result.json pairs `status: failed` with a number;
-// shear.cpp's finish() fills eta_r from the samples whatever the status. The database keeps it only
-// in cases.failed_result, but `froth run` users read it. Expected: eta_r null when status is failed.
-TEST(ExtremeCases, DISABLED_RunThatFailsAfterSteadySamplesReportsNoViscosity) {
+// A run that fails after it has steady samples has no viscosity: eta_r and its error are null (the
+// samples before a failure may be the instability's onset), the series stays for diagnosis.
+TEST(ExtremeCases, RunThatFailsAfterSteadySamplesReportsNoViscosity) {
+  // Inertialess spheres at 32x the paper's step: steps move neighbours through the contact repulsion's
+  // range, and the overlap rule stops the run after some samples.
   const Json result = run_case(small_case(
-      "bubble", 0.45, count,
-      {{"run", {{"strain", 1}, {"steady_from", 0}, {"sample_every", 1}, {"dt", 0.06}, {"integrator", "inertial"}}}}));
-  ASSERT_EQ(result["status"], "failed");  // overlap rule at strain 0.3
-  EXPECT_TRUE(std::regex_match(result["reason"].get<std::string>(), overlap_reason)) << result["reason"];
+      "sphere", 0.5, count,
+      {{"run", {{"strain", 3}, {"steady_from", 0}, {"sample_every", 1}, {"dt", 0.064}, {"integrator", "euler"}}}}));
+  ASSERT_TRUE(failed_precisely(result)) << result["reason"];
+  EXPECT_GE(result["series"].size(), 2u);
   EXPECT_TRUE(result["eta_r"].is_null()) << result["eta_r"];
   EXPECT_TRUE(result["eta_r_stderr"].is_null()) << result["eta_r_stderr"];
 }
 
-// DISABLED: with the overlap rule off (run.max_overlap_distance 0) a blown-up inertial run is
-// reported `ok` with eta_r ~1.5e10 (bubbles, dt 0.2, 50x their limit), and a blown-up sphere run
-// fails as "particles 3 and 6 coincide (centre distance below 1e-9 a) at step 3", a symptom of
-// positions gone non-finite, not of coincident input. Expected: a failure naming the instability
-// (e.g. a disturbance velocity above some multiple of gdot L, or non-finite positions at step N).
-TEST(ExtremeCases, DISABLED_BlownUpRunWithoutTheOverlapRuleFailsAsAnInstability) {
+// With the overlap rule off (run.max_overlap_distance 0) a blown-up inertial run used to end `ok` with
+// eta_r ~1.5e10 (bubbles, dt 0.2) or fail as "particles 3 and 6 coincide" (spheres), a symptom. The
+// engine now fails at the cause: the squeeze mode's k dt > 2 m, naming the pair.
+TEST(ExtremeCases, BlownUpRunWithoutTheOverlapRuleFailsAsAnInstability) {
   const Json bubbles = run_case(small_case(
       "bubble", 0.45, count, {{"run", {{"strain", 2}, {"dt", 0.2}, {"integrator", "inertial"}, {"max_overlap_distance", 0}}}}));
-  EXPECT_TRUE(failed_precisely(bubbles)) << bubbles["eta_r"];
+  ASSERT_EQ(bubbles["status"], "failed") << bubbles["eta_r"];
+  EXPECT_TRUE(std::regex_match(bubbles["reason"].get<std::string>(), unstable_step_reason)) << bubbles["reason"];
   const Json spheres = run_case(small_case(
       "sphere", 0.45, count, {{"run", {{"strain", 1}, {"dt", 0.01}, {"integrator", "inertial"}, {"max_overlap_distance", 0}}}}));
-  ASSERT_TRUE(failed_precisely(spheres));
-  EXPECT_FALSE(std::regex_match(spheres["reason"].get<std::string>(), coincide_reason)) << spheres["reason"];
+  ASSERT_EQ(spheres["status"], "failed");
+  EXPECT_TRUE(std::regex_match(spheres["reason"].get<std::string>(), unstable_step_reason)) << spheres["reason"];
 }

@@ -32,31 +32,40 @@ namespace {
 template <int Dof>
 bool cholesky_inverse(const Eigen::Matrix<double, Dof, Dof>& block, Eigen::Matrix<double, Dof, Dof>& inverse) {
   double lower[Dof][Dof] = {};
+  double reciprocal_pivot[Dof];  // 1 / L_jj: one division per row instead of one per entry
   double smallest_pivot = INFINITY, largest_pivot = 0;
+#pragma GCC unroll 6
   for (int j = 0; j < Dof; ++j) {
     double pivot_squared = block(j, j);
     for (int k = 0; k < j; ++k) pivot_squared -= lower[j][k] * lower[j][k];
     if (!(pivot_squared > 0)) return false;
-    lower[j][j] = std::sqrt(pivot_squared);
-    smallest_pivot = std::min(smallest_pivot, lower[j][j]);
-    largest_pivot = std::max(largest_pivot, lower[j][j]);
+    const double pivot = std::sqrt(pivot_squared);
+    lower[j][j] = pivot;
+    reciprocal_pivot[j] = 1.0 / pivot;
+    smallest_pivot = std::min(smallest_pivot, pivot);
+    largest_pivot = std::max(largest_pivot, pivot);
+#pragma GCC unroll 6
     for (int i = j + 1; i < Dof; ++i) {
       double sum = block(i, j);
       for (int k = 0; k < j; ++k) sum -= lower[i][k] * lower[j][k];
-      lower[i][j] = sum / lower[j][j];
+      lower[i][j] = sum * reciprocal_pivot[j];
     }
   }
   if (!(smallest_pivot > 1e-6 * largest_pivot)) return false;
   double lower_inverse[Dof][Dof] = {};  // L^-1, lower triangular
+#pragma GCC unroll 6
   for (int j = 0; j < Dof; ++j) {
-    lower_inverse[j][j] = 1.0 / lower[j][j];
+    lower_inverse[j][j] = reciprocal_pivot[j];
+#pragma GCC unroll 6
     for (int i = j + 1; i < Dof; ++i) {
       double sum = 0;
       for (int k = j; k < i; ++k) sum -= lower[i][k] * lower_inverse[k][j];
-      lower_inverse[i][j] = sum / lower[i][i];
+      lower_inverse[i][j] = sum * reciprocal_pivot[i];
     }
   }
+#pragma GCC unroll 6
   for (int i = 0; i < Dof; ++i)  // A^-1 = L^-T L^-1
+#pragma GCC unroll 6
     for (int j = i; j < Dof; ++j) {
       double sum = 0;
       for (int k = j; k < Dof; ++k) sum += lower_inverse[k][i] * lower_inverse[k][j];

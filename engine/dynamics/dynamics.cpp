@@ -310,9 +310,10 @@ class DynamicsImpl final : public Dynamics::Impl {
         far_field_.stresslet * strain_rate_ * static_cast<double>(state_.positions.size()) / box_volume(box);
   }
 
-  PairResistance<Dof> resistance_of(const LubricatedPair& pair) const {
+  PairResistanceBlocks<Dof> resistance_of(const LubricatedPair& pair) const {
     const double gap = floored_gap(pair.distance, radius_, case_.model.h_min, case_.model.gap_floor);
-    return pair_resistance<Dof>(lubrication_->coefficients(pair.distance, gap), pair.r / pair.distance, strain_rate_);
+    return pair_resistance_blocks<Dof>(lubrication_->coefficients(pair.distance, gap), pair.r / pair.distance,
+                                       strain_rate_);
   }
 
   // Coincident centres have no line of centres: no pair force is defined.
@@ -380,12 +381,12 @@ class DynamicsImpl final : public Dynamics::Impl {
     pair_blocks_.resize(count);
 #pragma omp parallel for schedule(static)
     for (int k = 0; k < count; ++k) {
-      const PairResistance<Dof> block = resistance_of(lubricated_[k]);
+      const PairResistanceBlocks<Dof> block = resistance_of(lubricated_[k]);
       PairBlocks<Dof>& kept = pair_blocks_[k];
-      kept.self_1 = block.matrix.template topLeftCorner<Dof, Dof>();
-      kept.self_2 = block.matrix.template bottomRightCorner<Dof, Dof>();
-      matrix_.upper(k) = block.matrix.template topRightCorner<Dof, Dof>();
-      matrix_.lower(k) = block.matrix.template bottomLeftCorner<Dof, Dof>();
+      kept.self_1 = block.self_1;
+      kept.self_2 = block.self_2;
+      matrix_.upper(k) = block.coupling;
+      matrix_.lower(k) = block.coupling.transpose();
       kept.drive = block.drive;
     }
     for (int k = 0; k < count; ++k) {  // serial: a fixed summation order
@@ -413,12 +414,14 @@ class DynamicsImpl final : public Dynamics::Impl {
 #pragma omp parallel for schedule(static)
     for (int k = 0; k < count; ++k) {
       const LubricatedPair& pair = lubricated_[k];
-      const PairResistance<Dof> block = resistance_of(pair);
-      Eigen::Matrix<double, 2 * Dof, 1> pair_velocity;
-      pair_velocity << velocity.template segment<Dof>(Dof * pair.i), velocity.template segment<Dof>(Dof * pair.j);
-      // lazyProduct: an unrolled fixed-size product; the default went through Eigen's general gemv (10 %).
-      pair_forces_[k] = block.drive - block.matrix.lazyProduct(pair_velocity);
-      squeeze_stiffness_[k] = squeeze_mode_stiffness(block.matrix, pair.r / pair.distance);
+      const PairResistanceBlocks<Dof> block = resistance_of(pair);
+      const auto velocity_1 = velocity.template segment<Dof>(Dof * pair.i);
+      const auto velocity_2 = velocity.template segment<Dof>(Dof * pair.j);
+      pair_forces_[k].template head<Dof>() =
+          block.drive.template head<Dof>() - block.self_1 * velocity_1 - block.coupling * velocity_2;
+      pair_forces_[k].template tail<Dof>() = block.drive.template tail<Dof>() -
+                                            block.coupling.transpose() * velocity_1 - block.self_2 * velocity_2;
+      squeeze_stiffness_[k] = squeeze_mode_stiffness(block, pair.r / pair.distance);
     }
     for (int k = 0; k < count; ++k) {  // serial: a fixed summation order
       const LubricatedPair& pair = lubricated_[k];
@@ -443,10 +446,11 @@ class DynamicsImpl final : public Dynamics::Impl {
   // Rayleigh quotient of the pair's resistance for the squeeze mode v = (n, 0, -n, 0) / sqrt 2, a
   // lower bound on the largest eigenvalue of R: with the far-field drag added, k dt > 2 m makes velocity
   // Verlet's drag step v <- (1 - k dt / m) v grow without bound (docs/stability.md).
-  static double squeeze_mode_stiffness(const Eigen::Matrix<double, 2 * Dof, 2 * Dof>& m, const Vec3& n) {
-    const double self = n.dot(m.template block<3, 3>(0, 0) * n) + n.dot(m.template block<3, 3>(Dof, Dof) * n);
-    const double cross = n.dot(m.template block<3, 3>(0, Dof) * n) + n.dot(m.template block<3, 3>(Dof, 0) * n);
-    return 0.5 * (self - cross);
+  static double squeeze_mode_stiffness(const PairResistanceBlocks<Dof>& block, const Vec3& n) {
+    const double self = n.dot(block.self_1.template topLeftCorner<3, 3>() * n) +
+                        n.dot(block.self_2.template topLeftCorner<3, 3>() * n);
+    const double cross = n.dot(block.coupling.template topLeftCorner<3, 3>() * n);
+    return 0.5 * self - cross;
   }
 
   // Fails when the explicit step is certainly unstable, naming the pair, before the run blows up into

@@ -24,10 +24,10 @@ Mat3 cross_matrix(const Vec3& n) {
 }  // namespace
 
 template <int Dof>
-PairResistance<Dof> pair_resistance(const LubricationCoefficients& c, const Vec3& n,
-                                    const Mat3& strain_rate) {
+PairResistanceBlocks<Dof> pair_resistance_blocks(const LubricationCoefficients& c, const Vec3& n,
+                                                 const Mat3& strain_rate) {
   static_assert(Dof == 3 || Dof == 6, "pair_resistance: Dof is 3 (bubbles) or 6 (spheres)");
-  PairResistance<Dof> out;
+  PairResistanceBlocks<Dof> out;
   const double l = c.lever;
   const Mat3 N = n * n.transpose();
   const Vec3 En = strain_rate * n;
@@ -35,8 +35,9 @@ PairResistance<Dof> pair_resistance(const LubricationCoefficients& c, const Vec3
   const Vec3 squeeze_drive = (2.0 * l * c.squeeze * n.dot(En)) * n;
 
   if constexpr (Dof == 3) {
-    const Mat3 K = c.squeeze * N;
-    out.matrix << K, -K, -K, K;
+    out.self_1 = c.squeeze * N;
+    out.self_2 = out.self_1;
+    out.coupling = -out.self_1;
     out.drive << squeeze_drive, -squeeze_drive;
   } else {
     const Mat3 P = Mat3::Identity() - N;
@@ -48,24 +49,9 @@ PairResistance<Dof> pair_resistance(const LubricationCoefficients& c, const Vec3
     const Mat3 W11 = WW_common + WW_relative;
     const Mat3 W12 = WW_common - WW_relative;
     const Mat3 WU = UW.transpose();
-
-    auto& m = out.matrix;
-    m.template block<3, 3>(0, 0) = UU;
-    m.template block<3, 3>(0, 3) = UW;
-    m.template block<3, 3>(0, 6) = -UU;
-    m.template block<3, 3>(0, 9) = UW;
-    m.template block<3, 3>(3, 0) = WU;
-    m.template block<3, 3>(3, 3) = W11;
-    m.template block<3, 3>(3, 6) = -WU;
-    m.template block<3, 3>(3, 9) = W12;
-    m.template block<3, 3>(6, 0) = -UU;
-    m.template block<3, 3>(6, 3) = -UW;
-    m.template block<3, 3>(6, 6) = UU;
-    m.template block<3, 3>(6, 9) = -UW;
-    m.template block<3, 3>(9, 0) = WU;
-    m.template block<3, 3>(9, 3) = W12;
-    m.template block<3, 3>(9, 6) = -WU;
-    m.template block<3, 3>(9, 9) = W11;
+    out.self_1 << UU, UW, WU, W11;
+    out.self_2 << UU, -UW, -WU, W11;
+    out.coupling << -UU, UW, -WU, W12;
 
     // Slide drive: force 2 l c_sh P E n on 1, and on each sphere the torque l n x (that force).
     const Vec3 slide_drive = (2.0 * l * c.slide) * (En - n * n.dot(En));
@@ -75,6 +61,18 @@ PairResistance<Dof> pair_resistance(const LubricationCoefficients& c, const Vec3
   return out;
 }
 
+template <int Dof>
+PairResistance<Dof> pair_resistance(const LubricationCoefficients& c, const Vec3& n,
+                                    const Mat3& strain_rate) {
+  const PairResistanceBlocks<Dof> blocks = pair_resistance_blocks<Dof>(c, n, strain_rate);
+  PairResistance<Dof> out;
+  out.matrix << blocks.self_1, blocks.coupling, blocks.coupling.transpose(), blocks.self_2;
+  out.drive = blocks.drive;
+  return out;
+}
+
+template PairResistanceBlocks<3> pair_resistance_blocks<3>(const LubricationCoefficients&, const Vec3&, const Mat3&);
+template PairResistanceBlocks<6> pair_resistance_blocks<6>(const LubricationCoefficients&, const Vec3&, const Mat3&);
 template PairResistance<3> pair_resistance<3>(const LubricationCoefficients&, const Vec3&, const Mat3&);
 template PairResistance<6> pair_resistance<6>(const LubricationCoefficients&, const Vec3&, const Mat3&);
 

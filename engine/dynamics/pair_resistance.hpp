@@ -15,11 +15,27 @@ struct PairResistance {
   Eigen::Matrix<double, 2 * Dof, 1> drive;         // generalised force on (1, 2) at X' = 0
 };
 
+// The same resistance in the blocks the assembly stores: R_11, R_22 and R_12 (R_21 = R_12^T).
+// Built directly, without the full matrix: the assembly runs once per lubricated pair per solve.
+template <int Dof>
+struct PairResistanceBlocks {
+  Eigen::Matrix<double, Dof, Dof> self_1, self_2, coupling;
+  Eigen::Matrix<double, 2 * Dof, 1> drive;
+};
+
 // n: unit vector from 1 to 2; strain_rate: E_inf. The pair's generalised force at X' is
 // drive - matrix * X'.
 template <int Dof>
+PairResistanceBlocks<Dof> pair_resistance_blocks(const LubricationCoefficients& c, const Vec3& n,
+                                                 const Mat3& strain_rate);
+template <int Dof>
 PairResistance<Dof> pair_resistance(const LubricationCoefficients& c, const Vec3& n,
                                     const Mat3& strain_rate);
+
+extern template PairResistanceBlocks<3> pair_resistance_blocks<3>(const LubricationCoefficients&, const Vec3&,
+                                                                  const Mat3&);
+extern template PairResistanceBlocks<6> pair_resistance_blocks<6>(const LubricationCoefficients&, const Vec3&,
+                                                                  const Mat3&);
 
 extern template PairResistance<3> pair_resistance<3>(const LubricationCoefficients&, const Vec3&,
                                                      const Mat3&);

@@ -14,6 +14,7 @@ repetitions=5
 min_time=0.1
 time_basis=auto
 tag=$(date -u +%H%M%S)
+revision=$(git -C "$root" describe --always --dirty 2>/dev/null || echo unknown)
 filter=.
 while [ $# -gt 0 ]; do
     case "$1" in
@@ -39,6 +40,7 @@ for t in $threads; do
     (cd "$build" && OMP_NUM_THREADS="$t" OMP_PROC_BIND=false ./bench/froth_micro \
         --benchmark_filter="$filter" --benchmark_repetitions="$repetitions" \
         --benchmark_min_time="$min_time" --benchmark_context=omp_threads="$t" \
+        --benchmark_context=engine_revision="$revision" \
         --benchmark_out="$out" --benchmark_out_format=json >/dev/null)
     results+=("$out")
 done

@@ -30,6 +30,7 @@ void dynamics_step(benchmark::State& state, int count, double phi) {
 void register_step(int dof, int count, double phi, const std::string& tail) {
   auto* fn = dof == 6 ? dynamics_step<6> : dynamics_step<3>;
   benchmark::RegisterBenchmark(("dynamics_step" + tail).c_str(), fn, count, phi)
+      ->MinTime(1.0)  // the first steps after the warm-up are slower (buffers grow): average many
       ->UseRealTime()
       ->MeasureProcessCPUTime()
       ->Unit(benchmark::kMicrosecond);

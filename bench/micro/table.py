@@ -108,7 +108,8 @@ def main():
         print(f"\n### OMP_NUM_THREADS={threads}")
         for path, data in runs:
             ctx = data["context"]
-            print(f"- {path}: {ctx.get('date')}, load {' '.join('%.1f' % x for x in ctx.get('load_avg', []))}")
+            print(f"- {path}: {ctx.get('date')}, revision {ctx.get('engine_revision', '?')}, "
+                  f"load {' '.join('%.1f' % x for x in ctx.get('load_avg', []))}")
         table(fastest_runs([data for _, data in runs], threads, basis), threads, basis)
     return 0
 

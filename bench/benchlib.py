@@ -35,9 +35,9 @@ def lammps_binary():
     raise SystemExit("no LAMMPS binary on PATH: run bench/lammps/install.sh")
 
 
-def single_thread_env():
+def single_thread_env(threads=1):
     env = dict(os.environ)
-    env["OMP_NUM_THREADS"] = "1"
+    env["OMP_NUM_THREADS"] = str(threads)
     return env
 
 
@@ -76,8 +76,8 @@ def same_file_content(path, text):
     return os.path.exists(path) and open(path).read() == text
 
 
-def run_froth(froth, case, work_dir, measure_memory=False, reuse=True):
-    """Runs one case with one thread; a finished run of the identical case in work_dir is reused."""
+def run_froth(froth, case, work_dir, measure_memory=False, reuse=True, threads=1):
+    """Runs one case (one thread unless told); a finished run of the identical case in work_dir is reused."""
     os.makedirs(work_dir, exist_ok=True)
     case_path = os.path.join(work_dir, "case.json")
     out_dir = os.path.join(work_dir, "out")
@@ -91,11 +91,11 @@ def run_froth(froth, case, work_dir, measure_memory=False, reuse=True):
                     return json.load(f)
     with open(case_path, "w") as f:
         f.write(text)
-    command = [froth, "run", case_path, "--out", out_dir, "--threads", "1", "--quiet"]
+    command = [froth, "run", case_path, "--out", out_dir, "--threads", str(threads), "--quiet"]
     if measure_memory:
         command = ["/usr/bin/time", "-v"] + command
     start = time.time()
-    done = subprocess.run(command, env=single_thread_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+    done = subprocess.run(command, env=single_thread_env(threads), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                           text=True)
     elapsed = time.time() - start
     if done.returncode != 0:

@@ -10,8 +10,13 @@ cross-check is the place for the physics comparison).
 Part 2, froth only (euler): N = 1000, 8000, 27000 (and 64000 with --big) for a fixed step count,
 wall time per step, the cost exponent d log t / d log N, and peak memory (/usr/bin/time -v max RSS).
 
+Part 3, froth only: the thread speed-up, wall time per step with 1 and 2 threads (euler and
+inertial at N = 8000 unless --threads-counts), same eta_r required (the sums are thread-count
+independent). On a shared machine the 2-thread run competes with whatever else runs: note the load.
+
 Usage: /usr/bin/python3 bench/speed.py [--froth build-bench/froth] [--counts 1000 8000]
                                        [--scaling 1000 8000 27000] [--big] [--skip-compare] [--skip-scaling]
+                                       [--threads-counts 8000] [--skip-threads]
 """
 import argparse
 import json
@@ -103,6 +108,35 @@ def scaling(froth, counts, work, steps):
     return rows
 
 
+def thread_speedup(froth, counts, work, steps):
+    rows = []
+    for count in counts:
+        config = os.path.join(work, "config_N%d.h5" % count)
+        b.make_configuration(froth, PHI, count, 1, config)
+        for integrator in ("euler", "inertial"):
+            n_steps = steps_for(count, steps * (5 if integrator == "inertial" else 1), 40)
+            case = b.froth_case(config, DT, n_steps * DT, integrator, 2)
+            wall = {}
+            eta = {}
+            for threads in (1, 2):
+                r = b.run_froth(froth, case, os.path.join(work, "threads_N%d_%s_%d" % (count, integrator, threads)),
+                                threads=threads)
+                wall[threads] = r["wall_seconds"] / r["steps"]
+                eta[threads] = r["eta_r"]
+            rows.append({"N": count, "integrator": integrator, "steps": n_steps, "wall_1": wall[1], "wall_2": wall[2],
+                         "speedup": wall[1] / wall[2], "same_eta_r": eta[1] == eta[2]})
+    print("\nfroth thread speed-up: phi %g, dt %g, wall seconds per step of the stepping loop, load %s"
+          % (PHI, DT, " ".join("%.2f" % x for x in os.getloadavg())))
+    header = "%7s %-10s %6s %12s %12s %9s %s" % ("N", "integrator", "steps", "1 thread", "2 threads", "speed-up",
+                                               "same eta_r")
+    print(header)
+    print("-" * len(header))
+    for r in rows:
+        print("%7d %-10s %6d %12.4g %12.4g %9.2f %s" % (r["N"], r["integrator"], r["steps"], r["wall_1"], r["wall_2"],
+                                                      r["speedup"], "yes" if r["same_eta_r"] else "NO"))
+    return rows
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--froth", default=b.DEFAULT_FROTH)
@@ -116,6 +150,8 @@ def main():
     p.add_argument("--scaling-steps", type=int, default=40)
     p.add_argument("--skip-compare", action="store_true")
     p.add_argument("--skip-scaling", action="store_true")
+    p.add_argument("--threads-counts", type=int, nargs="+", default=[8000])
+    p.add_argument("--skip-threads", action="store_true")
     args = p.parse_args()
     froth = os.path.abspath(args.froth)
     os.makedirs(args.work, exist_ok=True)
@@ -126,6 +162,8 @@ def main():
     if not args.skip_scaling:
         counts = args.scaling + ([64000] if args.big and 64000 not in args.scaling else [])
         report["scaling"] = scaling(froth, counts, args.work, args.scaling_steps)
+    if not args.skip_threads:
+        report["threads"] = thread_speedup(froth, args.threads_counts, args.work, args.froth_steps)
     with open(os.path.join(args.work, "speed.json"), "w") as f:
         json.dump(report, f, indent=1, default=float)
     print("details: %s" % os.path.join(args.work, "speed.json"))

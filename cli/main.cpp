@@ -1,10 +1,28 @@
+#include <unistd.h>
+
+#include <cstdlib>
 #include <iostream>
 #include <vector>
 
 #include "cli/commands.hpp"
 #include "engine/version.hpp"
 
+namespace {
+
+// OpenMP threads that busy-wait at barriers collapse when anything else shares the cores: a 2-thread
+// run on 2 cores next to one busy process took 10x longer than 1 thread (bench/README.md). Sleeping
+// waits cost little when the cores are free. libgomp reads the policy when it is loaded, before
+// main, so froth re-executes itself once with the variable set; a user's own setting is kept.
+void prefer_passive_openmp_waits(char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") != nullptr) return;
+  setenv("OMP_WAIT_POLICY", "passive", 1);
+  execv("/proc/self/exe", argv);  // returns only on failure: then run with the default policy
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  prefer_passive_openmp_waits(argv);
   using namespace froth::cli;
   CLI::App app{
       "froth: FLD simulations of sheared bubble and rigid-sphere suspensions, and campaigns of them.\n"

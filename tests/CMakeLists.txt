@@ -12,7 +12,8 @@ foreach(dir ${test_dirs})
       target_compile_definitions(test_${name} PRIVATE
         FROTH_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FROTH_BINARY="$<TARGET_FILE:froth>")
       add_dependencies(test_${name} froth)
-      gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+      # Sleeping OpenMP waits: busy-waiting threads collapse when tests share the 2 CI cores.
+      gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT OMP_WAIT_POLICY=passive)
     endif()
   endif()
 endforeach()

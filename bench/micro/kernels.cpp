@@ -89,6 +89,24 @@ void pair_evaluation(benchmark::State& state, int count, double phi) {
   state.counters["pairs_per_particle"] = 2.0 * pairs / count;
 }
 
+// pair_resistance_blocks: the same flops (the full matrix's negated copies were never counted), but it
+// writes R_11, R_22, R_12 and the drive: 3 Dof^2 + 2 Dof doubles = 960 B (Dof 6) / 264 B (Dof 3), + 32 B read.
+template <int Dof>
+constexpr double pair_blocks_bytes = 32 + 8.0 * (3 * Dof * Dof + 2 * Dof);
+
+template <int Dof>
+void pair_blocks(benchmark::State& state, int count, double phi) {
+  const auto& s = scenario<Dof>(count, phi);
+  std::vector<PairResistanceBlocks<Dof>> out;
+  evaluate_pair_blocks(s, out);  // warm-up
+  for (auto _ : state) {
+    evaluate_pair_blocks(s, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  const double pairs = static_cast<double>(s.lubricated.size());
+  report(state, {pairs, pairs * pair_blocks_bytes<Dof>, pairs * pair_flops<Dof>});
+}
+
 // ---- BSR fill (set_pattern + block writes), per lubricated pair ------------------------------------
 // B = 8 Dof^2 bytes per block (288 / 72). Compulsory per pair: read the pair (32 B) and its
 // (2 Dof)^2 resistance (4B), write its two off-diagonal blocks (2B), its column indices (8 B) and
@@ -198,6 +216,7 @@ void register_scenario(int count, double phi) {
   };
   add("neighbour_build", neighbour_build<Dof>);
   add("pair_evaluation", pair_evaluation<Dof>);
+  add("pair_blocks", pair_blocks<Dof>);
   add("bsr_fill", bsr_fill<Dof>);
   add("bsr_multiply", bsr_multiply<Dof>);
   add("cg_prepare", cg_prepare<Dof>);

@@ -117,6 +117,22 @@ void evaluate_pairs(const Scenario<Dof>& s, std::vector<PairResistance<Dof>>& ou
 }
 
 template <int Dof>
+void evaluate_pair_blocks(const Scenario<Dof>& s, std::vector<PairResistanceBlocks<Dof>>& out) {
+  out.resize(s.lubricated.size());
+  const double a = s.case_.particles.radius;
+  const double h_min = s.case_.model.h_min;
+  const std::string& floor = s.case_.model.gap_floor;
+  const int count = static_cast<int>(s.lubricated.size());
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < count; ++k) {
+    const Vec3& r = s.lubricated[k].r;
+    const double distance = r.norm();
+    const LubricationCoefficients c = s.lubrication->coefficients(distance, floored_gap(distance, a, h_min, floor));
+    out[k] = pair_resistance_blocks<Dof>(c, r / distance, s.strain_rate);
+  }
+}
+
+template <int Dof>
 void fill_matrix(const Scenario<Dof>& s, const std::vector<PairResistance<Dof>>& resistances,
                  BlockSparseMatrix<Dof>& matrix) {
   const int n = static_cast<int>(s.positions.size());
@@ -141,6 +157,8 @@ void fill_matrix(const Scenario<Dof>& s, const std::vector<PairResistance<Dof>>&
 
 template void evaluate_pairs<3>(const Scenario<3>&, std::vector<PairResistance<3>>&);
 template void evaluate_pairs<6>(const Scenario<6>&, std::vector<PairResistance<6>>&);
+template void evaluate_pair_blocks<3>(const Scenario<3>&, std::vector<PairResistanceBlocks<3>>&);
+template void evaluate_pair_blocks<6>(const Scenario<6>&, std::vector<PairResistanceBlocks<6>>&);
 template void fill_matrix<3>(const Scenario<3>&, const std::vector<PairResistance<3>>&, BlockSparseMatrix<3>&);
 template void fill_matrix<6>(const Scenario<6>&, const std::vector<PairResistance<6>>&, BlockSparseMatrix<6>&);
 

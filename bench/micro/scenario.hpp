@@ -69,6 +69,10 @@ const Scenario<Dof>& scenario(int count, double phi) {
 template <int Dof>
 void evaluate_pairs(const Scenario<Dof>& s, std::vector<PairResistance<Dof>>& out);
 
+// The same through pair_resistance_blocks (R_11, R_22, R_12 only), the dynamics' path since 74c6b79.
+template <int Dof>
+void evaluate_pair_blocks(const Scenario<Dof>& s, std::vector<PairResistanceBlocks<Dof>>& out);
+
 // set_pattern + block writes, exactly as the dynamics fills R_lub + R_iso from pair resistances.
 template <int Dof>
 void fill_matrix(const Scenario<Dof>& s, const std::vector<PairResistance<Dof>>& resistances,

@@ -15,7 +15,7 @@ import re
 import sys
 
 UNITS = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
-ITEM = {"neighbour_build": "particle", "pair_evaluation": "pair", "bsr_fill": "pair",
+ITEM = {"neighbour_build": "particle", "pair_evaluation": "pair", "pair_blocks": "pair", "bsr_fill": "pair",
         "bsr_multiply": "block", "cg_prepare": "particle", "cg_solve": "unknown x iteration",
         "dynamics_step": "particle",
         "triad": "element", "copy": "element"}

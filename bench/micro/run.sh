@@ -33,6 +33,9 @@ done
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DFROTH_BUILD_BENCH=ON -DFROTH_BUILD_TESTS=OFF >/dev/null
 cmake --build "$build" --target froth_micro -j2
 
+# As the froth CLI since 7b9a5ae: passive OpenMP waits unless the caller chose (libgomp's busy-wait
+# default turns a descheduled partner thread into a multi-ms stall on a shared machine).
+export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-passive}"
 results=()
 for t in $threads; do
     out="$build/micro-${t}t-$tag.json"

@@ -5,6 +5,8 @@
 #include <Eigen/Cholesky>
 #include <vector>
 
+#include "engine/core/parallel.hpp"
+
 namespace froth {
 
 template <int Dof>
@@ -61,7 +63,7 @@ class BlockSparseMatrix {
   // y = A x
   void multiply(const Vector& x, Vector& y) const {
     y.resize(x.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (rows_ >= parallel_minimum_particles)
     for (int i = 0; i < rows_; ++i) {
       Eigen::Matrix<double, Dof, 1> sum = diagonal_[i] * x.template segment<Dof>(Dof * i);
       for (int k = row_start_[i]; k < row_start_[i + 1]; ++k)

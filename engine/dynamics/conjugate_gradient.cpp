@@ -97,7 +97,7 @@ template <int Dof>
 void ConjugateGradient<Dof>::prepare(const BlockSparseMatrix<Dof>& matrix) {
   const int n = matrix.block_rows();
   inverse_diagonal_.resize(n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= parallel_minimum_particles)
   for (int i = 0; i < n; ++i) {
     const auto& block = matrix.diagonal(i);
     // A zero block (a particle with no resistance at all) cannot be inverted: leave the identity so
@@ -110,7 +110,7 @@ template <int Dof>
 void ConjugateGradient<Dof>::precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z) const {
   z.resize(r.size());
   const int n = static_cast<int>(inverse_diagonal_.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= parallel_minimum_particles)
   for (int i = 0; i < n; ++i) z.template segment<Dof>(Dof * i) = inverse_diagonal_[i] * r.template segment<Dof>(Dof * i);
 }
 

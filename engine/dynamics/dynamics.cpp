@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "engine/core/parallel.hpp"
 #include "engine/dynamics/block_matrix.hpp"
 #include "engine/dynamics/pair_resistance.hpp"
 #include "engine/geometry/neighbours.hpp"
@@ -379,7 +380,7 @@ class DynamicsImpl final : public Dynamics::Impl {
     matrix_.set_pattern(n, lubricated_);
     const int count = static_cast<int>(lubricated_.size());
     pair_blocks_.resize(count);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= parallel_minimum_particles)
     for (int k = 0; k < count; ++k) {
       const PairResistanceBlocks<Dof> block = resistance_of(lubricated_[k]);
       PairBlocks<Dof>& kept = pair_blocks_[k];
@@ -411,7 +412,7 @@ class DynamicsImpl final : public Dynamics::Impl {
     const int count = static_cast<int>(lubricated_.size());
     pair_forces_.resize(count);
     squeeze_stiffness_.resize(count);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (static_cast<int>(state_.positions.size()) >= parallel_minimum_particles)
     for (int k = 0; k < count; ++k) {
       const LubricatedPair& pair = lubricated_[k];
       const PairResistanceBlocks<Dof> block = resistance_of(pair);

@@ -15,6 +15,7 @@
 #include "engine/io/h5md.hpp"
 #include "engine/observables/structure.hpp"
 #include "engine/observables/trajectory_analysis.hpp"
+#include "tests/common/run_froth.hpp"
 
 namespace froth {
 namespace {
@@ -83,14 +84,9 @@ fs::path write_lattice_and_gas(const std::string& name) {
 
 // Runs `command` through the shell; returns its exit code and leaves stdout+stderr in `output`.
 int run(const std::string& command, std::string& output) {
-  output.clear();
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen((command + " 2>&1").c_str(), "r"), pclose);
-  if (!pipe) return -1;
-  std::array<char, 4096> buffer{};
-  std::size_t read = 0;
-  while ((read = std::fread(buffer.data(), 1, buffer.size(), pipe.get())) > 0) output.append(buffer.data(), read);
-  const int status = pclose(pipe.release());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  froth::testing::CommandOutput result = froth::testing::run_command(command);
+  output = std::move(result.text);
+  return result.code;
 }
 
 bool python_has(const std::string& modules) {

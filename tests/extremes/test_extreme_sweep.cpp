@@ -10,6 +10,7 @@
 
 #include "db/database.hpp"
 #include "tests/extremes/extremes_fixtures.hpp"
+#include "tests/common/run_froth.hpp"
 
 namespace fs = std::filesystem;
 using namespace froth;
@@ -26,20 +27,8 @@ struct Scratch {
   ~Scratch() { fs::remove_all(dir); }
 };
 
-struct Output {
-  int code = -1;
-  std::string text;
-};
-
-Output run_froth(const std::string& arguments) {
-  Output output;
-  FILE* pipe = ::popen((std::string(FROTH_BINARY) + " " + arguments + " 2>&1").c_str(), "r");
-  char buffer[4096];
-  while (const std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) output.text.append(buffer, n);
-  const int status = ::pclose(pipe);
-  output.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return output;
-}
+using Output = froth::testing::CommandOutput;
+using froth::testing::run_froth;
 
 // Bubbles and spheres that run, and inertial spheres at dt 0.004: 2.6x their stability limit
 // m / a_sq(h_min) = 1.5e-3 at a = 0.6, mu = 2 (test_extreme_cases.cpp), so they must fail.

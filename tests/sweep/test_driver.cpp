@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "db/store.hpp"
+#include "tests/common/run_froth.hpp"
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
@@ -59,21 +60,8 @@ std::string campaign(const std::string& name, const std::string& phis) {
   "run": {"strain": 1}}, "sweeps": [{"particles.phi": [)" + phis + R"(]}], "fit": {"x": "particles.phi"}})";
 }
 
-struct Output {
-  int code = -1;
-  std::string text;
-};
-
-// Runs the froth binary with the arguments (shell-quoted by the caller), capturing stdout and stderr.
-Output run_froth(const std::string& arguments) {
-  Output output;
-  FILE* pipe = ::popen((std::string(FROTH_BINARY) + " " + arguments + " 2>&1").c_str(), "r");
-  char buffer[4096];
-  while (const std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) output.text.append(buffer, n);
-  const int status = ::pclose(pipe);
-  output.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return output;
-}
+using Output = froth::testing::CommandOutput;
+using froth::testing::run_froth;
 
 pid_t spawn_froth(const std::vector<std::string>& arguments, const fs::path& log) {
   const pid_t pid = ::fork();

@@ -8,6 +8,7 @@
 #include "db/store.hpp"
 #include "sweep/campaign.hpp"
 #include "sweep/tradeoff.hpp"
+#include "tests/common/run_froth.hpp"
 
 using namespace froth::sweep;
 using froth::db::CaseOutcome;
@@ -81,13 +82,9 @@ const TradeoffKnob& knob_named(const TradeoffSystem& system, const std::string& 
 }
 
 std::string run_froth(const std::string& arguments, int& exit_code) {
-  FILE* pipe = ::popen((std::string(FROTH_BINARY) + " " + arguments + " 2>&1").c_str(), "r");
-  std::string output;
-  char buffer[4096];
-  while (const std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
-  const int status = ::pclose(pipe);
-  exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return output;
+  const froth::testing::CommandOutput output = froth::testing::run_froth(arguments);
+  exit_code = output.code;
+  return output.text;
 }
 
 }  // namespace

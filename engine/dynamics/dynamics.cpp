@@ -374,13 +374,17 @@ class DynamicsImpl final : public Dynamics::Impl {
     }
   }
 
+  bool pair_loops_in_parallel() const {
+    return static_cast<int>(state_.positions.size()) >= parallel_minimum_particles;
+  }
+
   // R_lub + R_iso into matrix_, and each lubricated pair's drive into the load (implicit integrators).
   void assemble_resistance(Vector& load) {
     const int n = static_cast<int>(state_.positions.size());
     matrix_.set_pattern(n, lubricated_);
     const int count = static_cast<int>(lubricated_.size());
     pair_blocks_.resize(count);
-#pragma omp parallel for schedule(static) if (n >= parallel_minimum_particles)
+#pragma omp parallel for schedule(static) if (pair_loops_in_parallel())
     for (int k = 0; k < count; ++k) {
       const PairResistanceBlocks<Dof> block = resistance_of(lubricated_[k]);
       PairBlocks<Dof>& kept = pair_blocks_[k];
@@ -412,7 +416,7 @@ class DynamicsImpl final : public Dynamics::Impl {
     const int count = static_cast<int>(lubricated_.size());
     pair_forces_.resize(count);
     squeeze_stiffness_.resize(count);
-#pragma omp parallel for schedule(static) if (static_cast<int>(state_.positions.size()) >= parallel_minimum_particles)
+#pragma omp parallel for schedule(static) if (pair_loops_in_parallel())
     for (int k = 0; k < count; ++k) {
       const LubricatedPair& pair = lubricated_[k];
       const PairResistanceBlocks<Dof> block = resistance_of(pair);

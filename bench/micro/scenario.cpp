@@ -100,8 +100,10 @@ const Scenario<Dof>& cached(ParticleKind kind, int count, double phi) {
 const Scenario<3>& bubble_scenario(int count, double phi) { return cached<3>(ParticleKind::bubble, count, phi); }
 const Scenario<6>& sphere_scenario(int count, double phi) { return cached<6>(ParticleKind::sphere, count, phi); }
 
-template <int Dof>
-void evaluate_pairs(const Scenario<Dof>& s, std::vector<PairResistance<Dof>>& out) {
+// One pass over the lubricated pairs with the engine's coefficients, `build` turning them into the
+// form a kernel measures (the full 12x12 pair_resistance or the assembly's pair_resistance_blocks).
+template <int Dof, class Result, class Build>
+void evaluate_each_pair(const Scenario<Dof>& s, std::vector<Result>& out, Build build) {
   out.resize(s.lubricated.size());
   const double a = s.case_.particles.radius;
   const double h_min = s.case_.model.h_min;
@@ -112,24 +114,18 @@ void evaluate_pairs(const Scenario<Dof>& s, std::vector<PairResistance<Dof>>& ou
     const Vec3& r = s.lubricated[k].r;
     const double distance = r.norm();
     const LubricationCoefficients c = s.lubrication->coefficients(distance, floored_gap(distance, a, h_min, floor));
-    out[k] = pair_resistance<Dof>(c, r / distance, s.strain_rate);
+    out[k] = build(c, r / distance, s.strain_rate);
   }
 }
 
 template <int Dof>
+void evaluate_pairs(const Scenario<Dof>& s, std::vector<PairResistance<Dof>>& out) {
+  evaluate_each_pair(s, out, pair_resistance<Dof>);
+}
+
+template <int Dof>
 void evaluate_pair_blocks(const Scenario<Dof>& s, std::vector<PairResistanceBlocks<Dof>>& out) {
-  out.resize(s.lubricated.size());
-  const double a = s.case_.particles.radius;
-  const double h_min = s.case_.model.h_min;
-  const std::string& floor = s.case_.model.gap_floor;
-  const int count = static_cast<int>(s.lubricated.size());
-#pragma omp parallel for schedule(static)
-  for (int k = 0; k < count; ++k) {
-    const Vec3& r = s.lubricated[k].r;
-    const double distance = r.norm();
-    const LubricationCoefficients c = s.lubrication->coefficients(distance, floored_gap(distance, a, h_min, floor));
-    out[k] = pair_resistance_blocks<Dof>(c, r / distance, s.strain_rate);
-  }
+  evaluate_each_pair(s, out, pair_resistance_blocks<Dof>);
 }
 
 template <int Dof>

@@ -37,11 +37,16 @@ def steps_for(count, base_steps, minimum):
     return max(minimum, int(round(base_steps * 1000.0 / count / b.SAMPLE_EVERY)) * b.SAMPLE_EVERY)
 
 
+def shared_configuration(froth, work, count):
+    """The one seed-1 configuration of N particles that every part of the benchmark runs from."""
+    config = os.path.join(work, "config_N%d.h5" % count)
+    return config, b.make_configuration(froth, PHI, count, 1, config)
+
+
 def compare(froth, counts, work, froth_steps, lammps_u_steps, explicit_steps):
     rows = []
     for count in counts:
-        config = os.path.join(work, "config_N%d.h5" % count)
-        positions, box, radius = b.make_configuration(froth, PHI, count, 1, config)
+        config, (positions, box, radius) = shared_configuration(froth, work, count)
         runs = []
         for integrator in ("euler", "midpoint", "inertial"):
             steps = steps_for(count, explicit_steps if integrator == "inertial" else froth_steps, 40)
@@ -76,8 +81,7 @@ def compare(froth, counts, work, froth_steps, lammps_u_steps, explicit_steps):
 def scaling(froth, counts, work, steps):
     rows = []
     for count in counts:
-        config = os.path.join(work, "config_N%d.h5" % count)
-        b.make_configuration(froth, PHI, count, 1, config)
+        config, _ = shared_configuration(froth, work, count)
         case = b.froth_case(config, DT, steps * DT, "euler", 2)
         r = b.run_froth(froth, case, os.path.join(work, "scaling_N%d" % count), measure_memory=True)
         solver = r.get("solver", {})
@@ -111,8 +115,7 @@ def scaling(froth, counts, work, steps):
 def thread_speedup(froth, counts, work, steps):
     rows = []
     for count in counts:
-        config = os.path.join(work, "config_N%d.h5" % count)
-        b.make_configuration(froth, PHI, count, 1, config)
+        config, _ = shared_configuration(froth, work, count)
         for integrator in ("euler", "inertial"):
             n_steps = steps_for(count, steps * (5 if integrator == "inertial" else 1), 40)
             case = b.froth_case(config, DT, n_steps * DT, integrator, 2)

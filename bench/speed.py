@@ -43,13 +43,15 @@ def shared_configuration(froth, work, count):
     return config, b.make_configuration(froth, PHI, count, 1, config)
 
 
-def compare(froth, counts, work, froth_steps, lammps_u_steps, explicit_steps):
+def compare(froth, counts, work, froth_steps, lammps_u_steps, explicit_steps, froth_min_steps):
     rows = []
     for count in counts:
         config, (positions, box, radius) = shared_configuration(froth, work, count)
         runs = []
         for integrator in ("euler", "midpoint", "inertial"):
-            steps = steps_for(count, explicit_steps if integrator == "inertial" else froth_steps, 40)
+            # froth's first step carries one-off costs (first-touch page faults of the matrix, the
+            # solve from zero): enough steps that they do not pass for the per-step cost.
+            steps = steps_for(count, explicit_steps if integrator == "inertial" else froth_steps, froth_min_steps)
             case = b.froth_case(config, DT, steps * DT, integrator, BLOCKS)
             r = b.run_froth(froth, case, os.path.join(work, "N%d_froth_%s" % (count, integrator)))
             r["code"] = "froth " + integrator
@@ -148,6 +150,8 @@ def main():
     p.add_argument("--scaling", type=int, nargs="+", default=[1000, 8000, 27000])
     p.add_argument("--big", action="store_true", help="add N = 64000 to the scaling run")
     p.add_argument("--froth-steps", type=int, default=200, help="inertialess froth steps at N = 1000")
+    p.add_argument("--froth-min-steps", type=int, default=200,
+                   help="fewest froth steps at any N (40 steps at N = 8000 charged 14 %% one-off start-up)")
     p.add_argument("--lammps-u-steps", type=int, default=60, help="lubricateU steps at N = 1000")
     p.add_argument("--explicit-steps", type=int, default=400, help="inertial/lubricate steps at N = 1000")
     p.add_argument("--scaling-steps", type=int, default=40)
@@ -161,7 +165,7 @@ def main():
     report = {"args": vars(args)}
     if not args.skip_compare:
         report["comparison"] = compare(froth, args.counts, args.work, args.froth_steps, args.lammps_u_steps,
-                                       args.explicit_steps)
+                                       args.explicit_steps, args.froth_min_steps)
     if not args.skip_scaling:
         counts = args.scaling + ([64000] if args.big and 64000 not in args.scaling else [])
         report["scaling"] = scaling(froth, counts, args.work, args.scaling_steps)

@@ -6,3 +6,7 @@ target_link_libraries(froth_engine PUBLIC froth_options Eigen3::Eigen nlohmann_j
                       ${HDF5_C_LIBRARIES} Threads::Threads)
 target_include_directories(froth_engine SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(froth_engine PUBLIC ${HDF5_C_DEFINITIONS})
+# The solver kernels' second build; chosen at run time only on CPUs with AVX2 (block_kernels.cpp).
+# No -mfma: fused multiply-adds would round differently from the baseline build.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/dynamics/block_kernels_avx2.cpp
+                            PROPERTIES COMPILE_OPTIONS "-mavx2")

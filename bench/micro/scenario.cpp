@@ -137,7 +137,6 @@ void fill_matrix(const Scenario<Dof>& s, const std::vector<PairResistance<Dof>>&
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < count; ++k) {
     matrix.upper(k) = resistances[k].matrix.template topRightCorner<Dof, Dof>();
-    matrix.lower(k) = resistances[k].matrix.template bottomLeftCorner<Dof, Dof>();
   }
   // Serial: two pairs may share a particle.
   for (int k = 0; k < count; ++k) {

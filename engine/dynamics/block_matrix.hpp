@@ -1,11 +1,13 @@
 #pragma once
-// Symmetric block-sparse matrix with Dof x Dof blocks laid out by block row (BSR), built from a
-// pair list: the FLD resistance matrix R_iso + R_lub. Row-parallel products are deterministic.
+// Symmetric block-sparse matrix with Dof x Dof blocks, built from a pair list: the FLD resistance
+// matrix R_iso + R_lub. Each pair's block is stored once (as (i, j), i < j) and read transposed for
+// row j: half the bytes of storing both, which the product streams on every CG iteration. Products
+// are deterministic and do not depend on the thread count (block_kernels.hpp).
 #include <Eigen/Core>
-#include <Eigen/Cholesky>
 #include <vector>
 
 #include "engine/core/parallel.hpp"
+#include "engine/dynamics/block_kernels.hpp"
 
 namespace froth {
 
@@ -15,35 +17,35 @@ class BlockSparseMatrix {
   using Block = Eigen::Matrix<double, Dof, Dof>;
   using Vector = Eigen::VectorXd;
 
-  // Sets the pattern: one diagonal block per particle and blocks (i, j), (j, i) for every pair.
-  // `pairs` must be sorted by (i, j) with i < j. Diagonal blocks start at zero; the off-diagonal ones
-  // are left unset (zeroing them showed in profiles), so every pair's upper() and lower() must be written.
+  // Sets the pattern: one diagonal block per particle and one block (i, j) per pair. `pairs` must be
+  // sorted by (i, j) with i < j, so pair k's block is stored k-th. Diagonal blocks start at zero; the
+  // pair blocks are left unset (zeroing them showed in profiles), so every pair's must be written.
   template <class PairRange>
   void set_pattern(int block_rows, const PairRange& pairs) {
     rows_ = block_rows;
     diagonal_.assign(rows_, Block::Zero());
-    std::vector<int> count(rows_ + 1, 0);
+    upper_.resize(pairs.size());
+    upper_start_.assign(rows_ + 1, 0);
+    lower_start_.assign(rows_ + 1, 0);
     for (const auto& p : pairs) {
-      ++count[p.i + 1];
-      ++count[p.j + 1];
+      ++upper_start_[p.i + 1];
+      ++lower_start_[p.j + 1];
     }
-    for (int r = 0; r < rows_; ++r) count[r + 1] += count[r];
-    row_start_ = count;
-    column_.assign(row_start_[rows_], 0);
-    off_diagonal_.resize(row_start_[rows_]);
-    pair_slot_.assign(pairs.size(), {0, 0});
-    std::vector<int> fill(row_start_.begin(), row_start_.end() - 1);
-    std::size_t k = 0;
-    // Row i gets j's in increasing order because pairs are sorted; row j gets i's likewise.
-    for (const auto& p : pairs) {
-      pair_slot_[k].first = fill[p.i];
-      column_[fill[p.i]++] = p.j;
-      ++k;
+    for (int r = 0; r < rows_; ++r) {
+      upper_start_[r + 1] += upper_start_[r];
+      lower_start_[r + 1] += lower_start_[r];
     }
-    k = 0;
+    upper_column_.resize(pairs.size());
+    lower_block_.resize(pairs.size());
+    lower_column_.resize(pairs.size());
+    fill_.assign(lower_start_.begin(), lower_start_.end() - 1);
+    int k = 0;
+    // Sorted pairs give each row's lower blocks in increasing i.
     for (const auto& p : pairs) {
-      pair_slot_[k].second = fill[p.j];
-      column_[fill[p.j]++] = p.i;
+      upper_column_[k] = p.j;
+      const int slot = fill_[p.j]++;
+      lower_block_[slot] = k;
+      lower_column_[slot] = p.i;
       ++k;
     }
   }
@@ -51,36 +53,44 @@ class BlockSparseMatrix {
   int block_rows() const { return rows_; }
   Block& diagonal(int i) { return diagonal_[i]; }
   const Block& diagonal(int i) const { return diagonal_[i]; }
-  // The (i, j) and (j, i) blocks of pair k (as ordered in set_pattern).
-  Block& upper(std::size_t k) { return off_diagonal_[pair_slot_[k].first]; }
-  Block& lower(std::size_t k) { return off_diagonal_[pair_slot_[k].second]; }
-
-  void zero() {
-    for (auto& b : diagonal_) b.setZero();
-    for (auto& b : off_diagonal_) b.setZero();
-  }
+  // The (i, j) block of pair k (as ordered in set_pattern); (j, i) is its transpose.
+  Block& upper(std::size_t k) { return upper_[k]; }
+  const Block& upper(std::size_t k) const { return upper_[k]; }
 
   // y = A x
   void multiply(const Vector& x, Vector& y) const {
     y.resize(x.size());
-#pragma omp parallel for schedule(static) if (rows_ >= parallel_minimum_particles)
-    for (int i = 0; i < rows_; ++i) {
-      Eigen::Matrix<double, Dof, 1> sum = diagonal_[i] * x.template segment<Dof>(Dof * i);
-      for (int k = row_start_[i]; k < row_start_[i + 1]; ++k)
-        sum.noalias() += off_diagonal_[k] * x.template segment<Dof>(Dof * column_[k]);
-      y.template segment<Dof>(Dof * i) = sum;
+    const block_kernels::SymmetricRows rows = layout();
+    if (!runs_parallel(rows_)) {
+      block_kernels::symmetric_product_scatter<Dof>(rows, x.data(), y.data());
+      return;
     }
+    // Each chunk of rows gathers its own sums, so threads never write the same entry.
+    for_each_chunk(rows_, 256, [&](int, int begin, int end) {
+      block_kernels::symmetric_product_rows<Dof>(rows, x.data(), y.data(), begin, end);
+    });
   }
 
-  std::size_t stored_blocks() const { return diagonal_.size() + off_diagonal_.size(); }
+  std::size_t stored_blocks() const { return diagonal_.size() + upper_.size(); }
 
  private:
+  block_kernels::SymmetricRows layout() const {
+    return {rows_,
+            diagonal_.empty() ? nullptr : diagonal_.front().data(),
+            upper_.empty() ? nullptr : upper_.front().data(),
+            upper_start_.data(),
+            upper_column_.data(),
+            lower_start_.data(),
+            lower_block_.data(),
+            lower_column_.data()};
+  }
+
   int rows_ = 0;
   std::vector<Block> diagonal_;
-  std::vector<int> row_start_;
-  std::vector<int> column_;
-  std::vector<Block> off_diagonal_;
-  std::vector<std::pair<int, int>> pair_slot_;
+  std::vector<Block> upper_;
+  std::vector<int> upper_start_, upper_column_;
+  std::vector<int> lower_start_, lower_block_, lower_column_;
+  std::vector<int> fill_;  // set_pattern's scratch, kept to avoid an allocation per step
 };
 
 }  // namespace froth

@@ -97,7 +97,7 @@ template <int Dof>
 void ConjugateGradient<Dof>::prepare(const BlockSparseMatrix<Dof>& matrix) {
   const int n = matrix.block_rows();
   inverse_diagonal_.resize(n);
-#pragma omp parallel for schedule(static) if (n >= parallel_minimum_particles)
+#pragma omp parallel for schedule(static) if (runs_parallel(n))
   for (int i = 0; i < n; ++i) {
     const auto& block = matrix.diagonal(i);
     // A zero block (a particle with no resistance at all) cannot be inverted: leave the identity so
@@ -110,8 +110,32 @@ template <int Dof>
 void ConjugateGradient<Dof>::precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z) const {
   z.resize(r.size());
   const int n = static_cast<int>(inverse_diagonal_.size());
-#pragma omp parallel for schedule(static) if (n >= parallel_minimum_particles)
-  for (int i = 0; i < n; ++i) z.template segment<Dof>(Dof * i) = inverse_diagonal_[i] * r.template segment<Dof>(Dof * i);
+  if (n == 0) return;
+  const double* blocks = inverse_diagonal_.front().data();
+  for_each_chunk(n, update_chunk, [&](int, int begin, int end) {
+    block_kernels::block_diagonal_product<Dof>(blocks, r.data(), z.data(), begin, end);
+  });
+}
+
+template <int Dof>
+std::pair<double, double> ConjugateGradient<Dof>::update(double alpha, Eigen::VectorXd& x) {
+  // One pass instead of five over the vectors; the chunks' sums are added in chunk order, so the
+  // result does not depend on the thread count.
+  const int n = static_cast<int>(inverse_diagonal_.size());
+  z_.resize(r_.size());
+  const int chunks = (n + update_chunk - 1) / update_chunk;
+  chunk_sums_.resize(2 * chunks);
+  const double* blocks = n > 0 ? inverse_diagonal_.front().data() : nullptr;
+  for_each_chunk(n, update_chunk, [&](int c, int begin, int end) {
+    block_kernels::cg_update_rows<Dof>(blocks, alpha, p_.data(), q_.data(), x.data(), r_.data(), z_.data(), begin,
+                                       end, &chunk_sums_[2 * c]);
+  });
+  double rr = 0, rz = 0;
+  for (int c = 0; c < chunks; ++c) {
+    rr += chunk_sums_[2 * c];
+    rz += chunk_sums_[2 * c + 1];
+  }
+  return {rr, rz};
 }
 
 template <int Dof>
@@ -149,11 +173,8 @@ SolveReport ConjugateGradient<Dof>::solve(const BlockSparseMatrix<Dof>& matrix, 
       const double pq = deterministic_dot(p_, q_);
       if (!std::isfinite(pq) || pq <= 0) break;
       const double alpha = rz / pq;
-      x += alpha * p_;
-      r_ -= alpha * q_;
-      r_norm = std::sqrt(deterministic_dot(r_, r_));
-      precondition(r_, z_);
-      const double rz_next = deterministic_dot(r_, z_);
+      const auto [rr, rz_next] = update(alpha, x);
+      r_norm = std::sqrt(rr);
       p_ = z_ + (rz_next / rz) * p_;
       rz = rz_next;
       ++report.iterations;

@@ -3,6 +3,7 @@
 // Dot products are summed over fixed chunks in a fixed order, so results do not depend on the
 // thread count.
 #include <Eigen/Core>
+#include <utility>
 #include <vector>
 
 #include "engine/dynamics/block_matrix.hpp"
@@ -27,8 +28,12 @@ class ConjugateGradient {
 
  private:
   void precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z) const;
+  // x += alpha p, r -= alpha q, z = M^-1 r; returns {r . r, r . z}.
+  std::pair<double, double> update(double alpha, Eigen::VectorXd& x);
+  static constexpr int update_chunk = 512;  // particles per parallel range and partial sum
   std::vector<Eigen::Matrix<double, Dof, Dof>> inverse_diagonal_;
   Eigen::VectorXd r_, z_, p_, q_;
+  std::vector<double> chunk_sums_;
 };
 
 // Deterministic parallel dot product (fixed chunking, fixed summation order).

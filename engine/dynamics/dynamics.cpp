@@ -74,13 +74,6 @@ struct LubricatedPair {
   double distance;  // |r|
 };
 
-// What the implicit integrators keep of a lubricated pair for the stress after the solve.
-template <int Dof>
-struct PairBlocks {
-  Eigen::Matrix<double, Dof, Dof> self_1, self_2;  // the pair's diagonal blocks for 1 and 2
-  Eigen::Matrix<double, 2 * Dof, 1> drive;          // the imposed-flow load on (1, 2)
-};
-
 template <int Dof>
 class DynamicsImpl final : public Dynamics::Impl {
  public:
@@ -106,6 +99,7 @@ class DynamicsImpl final : public Dynamics::Impl {
     strain_rate_ = Mat3::Zero();
     strain_rate_(0, 1) = strain_rate_(1, 0) = 0.5 * box_.shear_rate();
     for (const auto& law : direct_) direct_cutoff_.push_back(law->cutoff());
+    range_squared_ = interaction_range() * interaction_range();
   }
 
   void set_external_forces(std::vector<Vec3> forces) override { external_ = std::move(forces); }
@@ -288,11 +282,17 @@ class DynamicsImpl final : public Dynamics::Impl {
     lubricated_.clear();
     if (measure != Measure::nothing) statistics_ = PairStatistics{};
     if (measure == Measure::stress) start_stress(box);
+    closest_squared_ = INFINITY;
     for (const PairIndex& p : neighbours_.pairs()) {
       const Vec3 r = box.minimum_image(x[p.j] - x[p.i]);
-      const double distance = r.norm();
+      const double distance_squared = r.squaredNorm();
+      if (distance_squared > range_squared_) {  // in the list's skin: only a candidate for the closest pair
+        if (measure != Measure::nothing) record_closest(p, distance_squared);
+        continue;
+      }
+      const double distance = std::sqrt(distance_squared);
       if (distance < 1e-9 * radius_) fail_coincident(p, box);
-      if (measure != Measure::nothing) record_statistics(p, distance);
+      if (measure != Measure::nothing) record_statistics(p, distance_squared, distance);
       apply_direct_forces(p, r, distance, load, measure);
       if (lubrication_ && distance - contact_distance(p) <= case_.model.h_cut) {
         lubricated_.push_back({p.i, p.j, r, distance});
@@ -343,12 +343,16 @@ class DynamicsImpl final : public Dynamics::Impl {
     return box.periodic() ? box.volume() : 1.0;  // open scenes report no bulk stress
   }
 
-  void record_statistics(const PairIndex& p, double distance) {
-    if (distance < statistics_.min_centre_distance) {
-      statistics_.min_centre_distance = distance;
-      statistics_.closest_i = p.i;
-      statistics_.closest_j = p.j;
-    }
+  void record_closest(const PairIndex& p, double distance_squared) {
+    if (distance_squared >= closest_squared_) return;
+    closest_squared_ = distance_squared;
+    statistics_.min_centre_distance = std::sqrt(distance_squared);
+    statistics_.closest_i = p.i;
+    statistics_.closest_j = p.j;
+  }
+
+  void record_statistics(const PairIndex& p, double distance_squared, double distance) {
+    record_closest(p, distance_squared);
     if (distance < contact_distance(p)) {
       ++statistics_.overlapping_pairs;
       statistics_.deepest_overlap = std::max(statistics_.deepest_overlap, contact_distance(p) - distance);
@@ -375,32 +379,34 @@ class DynamicsImpl final : public Dynamics::Impl {
   }
 
   bool pair_loops_in_parallel() const {
-    return static_cast<int>(state_.positions.size()) >= parallel_minimum_particles;
+    return runs_parallel(static_cast<int>(state_.positions.size()));
+  }
+
+  // Pair k's blocks into the matrix and its drive into the load. Called in pair order: the diagonal
+  // and load sums have a fixed order.
+  void add_pair_resistance(int k, const PairResistanceBlocks<Dof>& block, Vector& load) {
+    const LubricatedPair& pair = lubricated_[k];
+    matrix_.upper(k) = block.coupling;
+    matrix_.diagonal(pair.i) += block.self_1;
+    matrix_.diagonal(pair.j) += block.self_2;
+    load.template segment<Dof>(Dof * pair.i) += block.drive.template head<Dof>();
+    load.template segment<Dof>(Dof * pair.j) += block.drive.template tail<Dof>();
   }
 
   // R_lub + R_iso into matrix_, and each lubricated pair's drive into the load (implicit integrators).
+  // On one thread each pair's blocks go straight into place; in parallel they are computed first and
+  // summed in the same pair order, so the bits do not depend on the thread count.
   void assemble_resistance(Vector& load) {
     const int n = static_cast<int>(state_.positions.size());
     matrix_.set_pattern(n, lubricated_);
     const int count = static_cast<int>(lubricated_.size());
-    pair_blocks_.resize(count);
-#pragma omp parallel for schedule(static) if (pair_loops_in_parallel())
-    for (int k = 0; k < count; ++k) {
-      const PairResistanceBlocks<Dof> block = resistance_of(lubricated_[k]);
-      PairBlocks<Dof>& kept = pair_blocks_[k];
-      kept.self_1 = block.self_1;
-      kept.self_2 = block.self_2;
-      matrix_.upper(k) = block.coupling;
-      matrix_.lower(k) = block.coupling.transpose();
-      kept.drive = block.drive;
-    }
-    for (int k = 0; k < count; ++k) {  // serial: a fixed summation order
-      const LubricatedPair& pair = lubricated_[k];
-      const PairBlocks<Dof>& kept = pair_blocks_[k];
-      matrix_.diagonal(pair.i) += kept.self_1;
-      matrix_.diagonal(pair.j) += kept.self_2;
-      load.template segment<Dof>(Dof * pair.i) += kept.drive.template head<Dof>();
-      load.template segment<Dof>(Dof * pair.j) += kept.drive.template tail<Dof>();
+    if (pair_loops_in_parallel()) {
+      pair_blocks_.resize(count);
+#pragma omp parallel for schedule(static)
+      for (int k = 0; k < count; ++k) pair_blocks_[k] = resistance_of(lubricated_[k]);
+      for (int k = 0; k < count; ++k) add_pair_resistance(k, pair_blocks_[k], load);
+    } else {
+      for (int k = 0; k < count; ++k) add_pair_resistance(k, resistance_of(lubricated_[k]), load);
     }
     for (int i = 0; i < n; ++i) {
       auto& block = matrix_.diagonal(i);
@@ -481,14 +487,14 @@ class DynamicsImpl final : public Dynamics::Impl {
     pair_virials_.push_back({pair.i, pair.j, virial});
   }
 
-  // Force on 1 from each lubricated pair at the solved X': f_12 = drive_1 - M11 X1 - M12 X2.
+  // Force on 1 from each lubricated pair at the solved X': f_12 = drive_1 - M11 X1 - M12 X2. The
+  // blocks are evaluated again (only sampled steps measure stress) rather than kept for every step.
   void measure_lubrication_stress(const LeesEdwardsBox& box) {
-    for (std::size_t k = 0; k < lubricated_.size(); ++k) {
-      const LubricatedPair& pair = lubricated_[k];
-      const PairBlocks<Dof>& kept = pair_blocks_[k];
-      const Eigen::Matrix<double, Dof, 1> f1 = kept.drive.template head<Dof>() -
-                                                kept.self_1 * solution_.template segment<Dof>(Dof * pair.i) -
-                                                matrix_.upper(k) * solution_.template segment<Dof>(Dof * pair.j);
+    for (const LubricatedPair& pair : lubricated_) {
+      const PairResistanceBlocks<Dof> block = resistance_of(pair);
+      const Eigen::Matrix<double, Dof, 1> f1 = block.drive.template head<Dof>() -
+                                                block.self_1 * solution_.template segment<Dof>(Dof * pair.i) -
+                                                block.coupling * solution_.template segment<Dof>(Dof * pair.j);
       add_lubrication_virial(pair, f1.template head<3>());
     }
     finish_stress(box);
@@ -520,6 +526,8 @@ class DynamicsImpl final : public Dynamics::Impl {
   std::unique_ptr<LubricationModel> lubrication_;
   std::vector<std::unique_ptr<DirectForceLaw>> direct_;
   std::vector<double> direct_cutoff_;  // per law, read once per pair
+  double range_squared_ = 0;           // beyond it no force acts: the pair is only in the list's skin
+  double closest_squared_ = INFINITY;  // this evaluation's closest pair, squared
   FarFieldCoefficients far_field_;
   NeighbourList neighbours_;
   Mat3 strain_rate_;
@@ -531,7 +539,7 @@ class DynamicsImpl final : public Dynamics::Impl {
   // Scratch reused every step (fresh allocations of these sizes are page-faulted in each time).
   Positions velocity_, half_positions_, half_wrapped_;
   Vector start_solution_, force_;
-  std::vector<PairBlocks<Dof>> pair_blocks_;                  // implicit integrators, per lubricated pair
+  std::vector<PairResistanceBlocks<Dof>> pair_blocks_;       // implicit integrators in parallel, per pair
   std::vector<Eigen::Matrix<double, 2 * Dof, 1>> pair_forces_;  // `inertial`, per lubricated pair
   std::vector<double> squeeze_stiffness_;                      // `inertial`, per lubricated pair
   Vector load_;

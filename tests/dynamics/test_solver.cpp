@@ -23,7 +23,6 @@ BlockSparseMatrix<3> chain_matrix(int n, double coupling) {
     n_vec.normalize();
     const Mat3 block = coupling * n_vec * n_vec.transpose();
     m.upper(k) = -block;
-    m.lower(k) = -block;
     m.diagonal(pairs[k].i) += block;
     m.diagonal(pairs[k].j) += block;
   }
@@ -117,7 +116,6 @@ TEST(ConjugateGradient, SingularButConsistentPairSystemSolves) {
   m.diagonal(0) = block;
   m.diagonal(1) = block;
   m.upper(0) = -block;
-  m.lower(0) = -block;
   Eigen::VectorXd b(6);
   b << n, -n;  // equal and opposite loads along the line of centres
   ConjugateGradient<3> cg;

@@ -1,0 +1,88 @@
+#include "engine/dynamics/block_kernels.hpp"
+
+namespace froth::block_kernels {
+
+// The two builds' entry points (block_kernels_baseline.cpp, block_kernels_avx2.cpp).
+#define FROTH_DECLARE_KERNELS(isa)                                                               \
+  namespace isa {                                                                                \
+  template <int Dof>                                                                             \
+  void product_rows(const SymmetricRows& a, const double* x, double* y, int begin, int end);     \
+  template <int Dof>                                                                             \
+  void product_scatter(const SymmetricRows& a, const double* x, double* y);                      \
+  template <int Dof>                                                                             \
+  void diagonal_product(const double* blocks, const double* x, double* y, int begin, int end);   \
+  template <int Dof>                                                                             \
+  void update_rows(const double* inverse_blocks, double alpha, const double* p, const double* q, \
+                   double* x, double* r, double* z, int begin, int end, double* sums);           \
+  }
+FROTH_DECLARE_KERNELS(baseline)
+FROTH_DECLARE_KERNELS(avx2)
+#undef FROTH_DECLARE_KERNELS
+
+namespace {
+
+bool cpu_has_avx2() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2");
+}
+
+bool& avx2_selected() {
+  static bool selected = cpu_has_avx2();
+  return selected;
+}
+
+}  // namespace
+
+const char* instruction_set() { return avx2_selected() ? "avx2" : "baseline"; }
+
+bool use_baseline(bool baseline) {
+  const bool was = avx2_selected();
+  avx2_selected() = !baseline && cpu_has_avx2();
+  return was;
+}
+
+template <int Dof>
+void symmetric_product_rows(const SymmetricRows& a, const double* x, double* y, int begin, int end) {
+  if (avx2_selected())
+    avx2::product_rows<Dof>(a, x, y, begin, end);
+  else
+    baseline::product_rows<Dof>(a, x, y, begin, end);
+}
+
+template <int Dof>
+void symmetric_product_scatter(const SymmetricRows& a, const double* x, double* y) {
+  if (avx2_selected())
+    avx2::product_scatter<Dof>(a, x, y);
+  else
+    baseline::product_scatter<Dof>(a, x, y);
+}
+
+template <int Dof>
+void block_diagonal_product(const double* blocks, const double* x, double* y, int begin, int end) {
+  if (avx2_selected())
+    avx2::diagonal_product<Dof>(blocks, x, y, begin, end);
+  else
+    baseline::diagonal_product<Dof>(blocks, x, y, begin, end);
+}
+
+template <int Dof>
+void cg_update_rows(const double* inverse_blocks, double alpha, const double* p, const double* q, double* x,
+                    double* r, double* z, int begin, int end, double sums[2]) {
+  if (avx2_selected())
+    avx2::update_rows<Dof>(inverse_blocks, alpha, p, q, x, r, z, begin, end, sums);
+  else
+    baseline::update_rows<Dof>(inverse_blocks, alpha, p, q, x, r, z, begin, end, sums);
+}
+
+template void symmetric_product_rows<3>(const SymmetricRows&, const double*, double*, int, int);
+template void symmetric_product_rows<6>(const SymmetricRows&, const double*, double*, int, int);
+template void symmetric_product_scatter<3>(const SymmetricRows&, const double*, double*);
+template void symmetric_product_scatter<6>(const SymmetricRows&, const double*, double*);
+template void block_diagonal_product<3>(const double*, const double*, double*, int, int);
+template void block_diagonal_product<6>(const double*, const double*, double*, int, int);
+template void cg_update_rows<3>(const double*, double, const double*, const double*, double*, double*, double*, int,
+                                int, double[2]);
+template void cg_update_rows<6>(const double*, double, const double*, const double*, double*, double*, double*, int,
+                                int, double[2]);
+
+}  // namespace froth::block_kernels

@@ -1,0 +1,17 @@
+// The portable build of the solver kernels (block_kernels.hpp).
+#include "engine/dynamics/block_kernels.hpp"
+
+namespace froth::block_kernels::baseline {
+#include "engine/dynamics/block_kernels_body.inc"
+
+template void product_rows<3>(const SymmetricRows&, const double*, double*, int, int);
+template void product_rows<6>(const SymmetricRows&, const double*, double*, int, int);
+template void product_scatter<3>(const SymmetricRows&, const double*, double*);
+template void product_scatter<6>(const SymmetricRows&, const double*, double*);
+template void diagonal_product<3>(const double*, const double*, double*, int, int);
+template void diagonal_product<6>(const double*, const double*, double*, int, int);
+template void update_rows<3>(const double*, double, const double*, const double*, double*, double*, double*, int, int,
+                             double*);
+template void update_rows<6>(const double*, double, const double*, const double*, double*, double*, double*, int, int,
+                             double*);
+}  // namespace froth::block_kernels::baseline

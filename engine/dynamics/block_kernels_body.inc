@@ -1,0 +1,103 @@
+// The kernels' bodies, included by block_kernels_baseline.cpp and block_kernels_avx2.cpp inside a
+// namespace of their own. No library headers here: everything compiled with -mavx2 stays in that
+// namespace, so no inline function of another header is emitted twice with different instructions.
+// Operation order is written out and must not depend on the instruction set (see block_kernels.hpp).
+
+template <int Dof>
+inline void add_block_product(const double* __restrict block, const double* __restrict x, double* __restrict sum) {
+  double t[Dof];
+  for (int r = 0; r < Dof; ++r) t[r] = block[r] * x[0];
+  for (int c = 1; c < Dof; ++c)
+    for (int r = 0; r < Dof; ++r) t[r] = t[r] + block[c * Dof + r] * x[c];
+  for (int r = 0; r < Dof; ++r) sum[r] = sum[r] + t[r];
+}
+
+// sum += block^T x: each entry a column dotted with x, summed pairwise.
+template <int Dof>
+inline void add_transposed_product(const double* __restrict block, const double* __restrict x,
+                                   double* __restrict sum) {
+  for (int c = 0; c < Dof; ++c) {
+    const double* column = block + c * Dof;
+    double t;
+    if constexpr (Dof == 6) {
+      t = ((column[0] * x[0] + column[1] * x[1]) + (column[2] * x[2] + column[3] * x[3])) +
+          (column[4] * x[4] + column[5] * x[5]);
+    } else {
+      t = (column[0] * x[0] + column[1] * x[1]) + column[2] * x[2];
+    }
+    sum[c] = sum[c] + t;
+  }
+}
+
+template <int Dof>
+void product_rows(const froth::block_kernels::SymmetricRows& a, const double* x, double* y, int begin, int end) {
+  constexpr int size = Dof * Dof;
+  for (int i = begin; i < end; ++i) {
+    double sum[Dof] = {};
+    for (int k = a.lower_start[i]; k < a.lower_start[i + 1]; ++k)
+      add_transposed_product<Dof>(a.upper + size * a.lower_block[k], x + Dof * a.lower_column[k], sum);
+    add_block_product<Dof>(a.diagonal + size * i, x + Dof * i, sum);
+    for (int k = a.upper_start[i]; k < a.upper_start[i + 1]; ++k)
+      add_block_product<Dof>(a.upper + size * k, x + Dof * a.upper_column[k], sum);
+    for (int r = 0; r < Dof; ++r) y[Dof * i + r] = sum[r];
+  }
+}
+
+template <int Dof>
+void product_scatter(const froth::block_kernels::SymmetricRows& a, const double* x, double* y) {
+  constexpr int size = Dof * Dof;
+  for (int e = 0; e < Dof * a.rows; ++e) y[e] = 0.0;
+  for (int i = 0; i < a.rows; ++i) {
+    double* sum = y + Dof * i;  // holds the transposed blocks of the rows before i
+    const double* x_i = x + Dof * i;
+    add_block_product<Dof>(a.diagonal + size * i, x_i, sum);
+    for (int k = a.upper_start[i]; k < a.upper_start[i + 1]; ++k) {
+      const double* block = a.upper + size * k;
+      const int j = a.upper_column[k];
+      add_block_product<Dof>(block, x + Dof * j, sum);
+      add_transposed_product<Dof>(block, x_i, y + Dof * j);
+    }
+  }
+}
+
+template <int Dof>
+void diagonal_product(const double* blocks, const double* x, double* y, int begin, int end) {
+  constexpr int size = Dof * Dof;
+  for (int i = begin; i < end; ++i) {
+    double sum[Dof] = {};
+    add_block_product<Dof>(blocks + size * i, x + Dof * i, sum);
+    for (int r = 0; r < Dof; ++r) y[Dof * i + r] = sum[r];
+  }
+}
+
+// a . b over one particle's unknowns, summed pairwise.
+template <int Dof>
+inline double block_dot(const double* __restrict a, const double* __restrict b) {
+  if constexpr (Dof == 6)
+    return ((a[0] * b[0] + a[1] * b[1]) + (a[2] * b[2] + a[3] * b[3])) + (a[4] * b[4] + a[5] * b[5]);
+  else
+    return (a[0] * b[0] + a[1] * b[1]) + a[2] * b[2];
+}
+
+template <int Dof>
+void update_rows(const double* inverse_blocks, double alpha, const double* p, const double* q, double* x, double* r,
+                 double* z, int begin, int end, double* sums) {
+  constexpr int size = Dof * Dof;
+  double rr = 0.0, rz = 0.0;
+  for (int i = begin; i < end; ++i) {
+    double* x_i = x + Dof * i;
+    double* r_i = r + Dof * i;
+    double* z_i = z + Dof * i;
+    for (int e = 0; e < Dof; ++e) {
+      x_i[e] = x_i[e] + alpha * p[Dof * i + e];
+      r_i[e] = r_i[e] - alpha * q[Dof * i + e];
+    }
+    double preconditioned[Dof] = {};
+    add_block_product<Dof>(inverse_blocks + size * i, r_i, preconditioned);
+    for (int e = 0; e < Dof; ++e) z_i[e] = preconditioned[e];
+    rr = rr + block_dot<Dof>(r_i, r_i);
+    rz = rz + block_dot<Dof>(r_i, preconditioned);
+  }
+  sums[0] = rr;
+  sums[1] = rz;
+}

@@ -1,0 +1,138 @@
+// The symmetric block matrix's product against a block-by-block reference, and its bitwise guarantees: the
+// serial scatter and the row-parallel gather give the same bits, and so do the baseline and AVX2
+// builds of the kernels (on CPUs that have AVX2).
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+#include <set>
+
+#include "engine/dynamics/block_kernels.hpp"
+#include "engine/dynamics/block_matrix.hpp"
+#include "engine/dynamics/conjugate_gradient.hpp"
+#include "engine/geometry/neighbours.hpp"
+
+using namespace froth;
+
+namespace {
+
+// A random pattern (sorted pairs i < j, each row with a few partners anywhere) and random blocks:
+// the pair blocks are not symmetric, so a product that used (i, j) where (j, i) belongs shows.
+// `reference` is A x summed block by block with Eigen, independently of the kernels.
+template <int Dof>
+struct RandomSystem {
+  std::vector<PairIndex> pairs;
+  BlockSparseMatrix<Dof> matrix;
+  Eigen::VectorXd x, reference;
+
+  RandomSystem(int n, unsigned seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_int_distribution<int> partner(0, n - 1);
+    std::normal_distribution<double> g;
+    std::set<std::pair<int, int>> unique;
+    for (int i = 0; i < n; ++i)
+      for (int m = 0; m < 3; ++m) {
+        const int j = partner(rng);
+        if (j != i) unique.insert({std::min(i, j), std::max(i, j)});
+      }
+    for (const auto& [i, j] : unique) pairs.push_back({i, j});
+    matrix.set_pattern(n, pairs);
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      auto& block = matrix.upper(k);
+      for (int e = 0; e < Dof * Dof; ++e) block.data()[e] = g(rng);
+    }
+    for (int i = 0; i < n; ++i) {
+      auto& block = matrix.diagonal(i);
+      for (int e = 0; e < Dof * Dof; ++e) block.data()[e] = g(rng);
+    }
+    x.resize(Dof * n);
+    for (int e = 0; e < Dof * n; ++e) x(e) = g(rng);
+    reference = Eigen::VectorXd::Zero(Dof * n);
+    for (int i = 0; i < n; ++i)
+      reference.segment<Dof>(Dof * i) += matrix.diagonal(i) * x.segment<Dof>(Dof * i);
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      const auto [i, j] = pairs[k];
+      reference.segment<Dof>(Dof * i) += matrix.upper(k) * x.segment<Dof>(Dof * j);
+      reference.segment<Dof>(Dof * j) += matrix.upper(k).transpose() * x.segment<Dof>(Dof * i);
+    }
+  }
+};
+
+bool same_bits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
+}
+
+template <int Dof>
+void expect_product_matches_reference(int n) {
+  const RandomSystem<Dof> s(n, 17 + n);
+  Eigen::VectorXd y;
+  s.matrix.multiply(s.x, y);
+  EXPECT_LE((y - s.reference).norm(), 1e-12 * s.reference.norm()) << "N " << n << ", Dof " << Dof;
+}
+
+}  // namespace
+
+TEST(BlockSparseMatrix, ProductMatchesABlockByBlockSumSerialAndParallel) {
+  // Below parallel_minimum_particles the scatter runs; above it (with threads) the row gather.
+  for (int n : {1, 2, 50, parallel_minimum_particles + 300}) {
+    expect_product_matches_reference<3>(n);
+    expect_product_matches_reference<6>(n);
+  }
+}
+
+TEST(BlockSparseMatrix, ScatterAndRowGatherGiveTheSameBits) {
+  // A system above the parallel threshold multiplied with 1 thread (scatter) and with 2 (gather).
+  const RandomSystem<6> s(parallel_minimum_particles + 500, 11);
+  Eigen::VectorXd one_thread, two_threads;
+#ifdef _OPENMP
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  s.matrix.multiply(s.x, one_thread);
+  omp_set_num_threads(2);
+  s.matrix.multiply(s.x, two_threads);
+  omp_set_num_threads(threads);
+  EXPECT_TRUE(same_bits(one_thread, two_threads));
+#else
+  GTEST_SKIP() << "built without OpenMP: only the scatter product exists";
+#endif
+}
+
+TEST(BlockSparseMatrix, BaselineAndAvx2KernelsGiveTheSameBits) {
+  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "this CPU has no AVX2";
+  for (int n : {37, parallel_minimum_particles + 100}) {
+    const RandomSystem<6> spheres(n, 23);
+    const RandomSystem<3> bubbles(n, 29);
+    Eigen::VectorXd fast6, fast3, slow6, slow3;
+    block_kernels::use_baseline(false);
+    ASSERT_STREQ(block_kernels::instruction_set(), "avx2");
+    spheres.matrix.multiply(spheres.x, fast6);
+    bubbles.matrix.multiply(bubbles.x, fast3);
+    block_kernels::use_baseline(true);
+    ASSERT_STREQ(block_kernels::instruction_set(), "baseline");
+    spheres.matrix.multiply(spheres.x, slow6);
+    bubbles.matrix.multiply(bubbles.x, slow3);
+    block_kernels::use_baseline(false);
+    EXPECT_TRUE(same_bits(fast6, slow6)) << "N " << n;
+    EXPECT_TRUE(same_bits(fast3, slow3)) << "N " << n;
+  }
+}
+
+TEST(BlockSparseMatrix, BaselineAndAvx2PreconditionersGiveTheSameSolve) {
+  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "this CPU has no AVX2";
+  // A positive definite system: the random system's pattern with diagonally dominant blocks.
+  RandomSystem<6> s(300, 31);
+  for (int i = 0; i < 300; ++i) s.matrix.diagonal(i) = 40.0 * Eigen::Matrix<double, 6, 6>::Identity();
+  for (std::size_t k = 0; k < s.pairs.size(); ++k) s.matrix.upper(k) *= 0.5;
+  Eigen::VectorXd fast, slow;
+  for (bool baseline : {false, true}) {
+    block_kernels::use_baseline(baseline);
+    ConjugateGradient<6> cg;
+    cg.prepare(s.matrix);
+    Eigen::VectorXd x;
+    const SolveReport report = cg.solve(s.matrix, s.x, x, 1e-10, 500);
+    ASSERT_TRUE(report.converged);
+    (baseline ? slow : fast) = x;
+  }
+  block_kernels::use_baseline(false);
+  EXPECT_TRUE(same_bits(fast, slow));
+}

@@ -136,7 +136,7 @@ void fill_matrix(const Scenario<Dof>& s, const std::vector<PairResistance<Dof>>&
   const int count = static_cast<int>(s.lubricated.size());
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < count; ++k) {
-    matrix.upper(k) = resistances[k].matrix.template topRightCorner<Dof, Dof>();
+    matrix.set_pair_block(k, resistances[k].matrix.template topRightCorner<Dof, Dof>());
   }
   // Serial: two pairs may share a particle.
   for (int k = 0; k < count; ++k) {

@@ -12,21 +12,16 @@ inline void add_block_product(const double* __restrict block, const double* __re
   for (int r = 0; r < Dof; ++r) sum[r] = sum[r] + t[r];
 }
 
-// sum += block^T x: each entry a column dotted with x, summed pairwise.
+// sum += block^T x: entry c is column c dotted with x, summed in the order add_block_product sums
+// a row of the transpose, so a stored transpose multiplied directly gives the same bits.
 template <int Dof>
 inline void add_transposed_product(const double* __restrict block, const double* __restrict x,
                                    double* __restrict sum) {
-  for (int c = 0; c < Dof; ++c) {
-    const double* column = block + c * Dof;
-    double t;
-    if constexpr (Dof == 6) {
-      t = ((column[0] * x[0] + column[1] * x[1]) + (column[2] * x[2] + column[3] * x[3])) +
-          (column[4] * x[4] + column[5] * x[5]);
-    } else {
-      t = (column[0] * x[0] + column[1] * x[1]) + column[2] * x[2];
-    }
-    sum[c] = sum[c] + t;
-  }
+  double t[Dof];
+  for (int c = 0; c < Dof; ++c) t[c] = block[c * Dof] * x[0];
+  for (int r = 1; r < Dof; ++r)
+    for (int c = 0; c < Dof; ++c) t[c] = t[c] + block[c * Dof + r] * x[r];
+  for (int c = 0; c < Dof; ++c) sum[c] = sum[c] + t[c];
 }
 
 template <int Dof>
@@ -34,8 +29,13 @@ void product_rows(const froth::block_kernels::SymmetricRows& a, const double* x,
   constexpr int size = Dof * Dof;
   for (int i = begin; i < end; ++i) {
     double sum[Dof] = {};
-    for (int k = a.lower_start[i]; k < a.lower_start[i + 1]; ++k)
-      add_transposed_product<Dof>(a.upper + size * a.lower_block[k], x + Dof * a.lower_column[k], sum);
+    for (int k = a.lower_start[i]; k < a.lower_start[i + 1]; ++k) {
+      const double* x_c = x + Dof * a.lower_column[k];
+      if (a.lower != nullptr)
+        add_block_product<Dof>(a.lower + size * k, x_c, sum);
+      else
+        add_transposed_product<Dof>(a.upper + size * a.lower_block[k], x_c, sum);
+    }
     add_block_product<Dof>(a.diagonal + size * i, x + Dof * i, sum);
     for (int k = a.upper_start[i]; k < a.upper_start[i + 1]; ++k)
       add_block_product<Dof>(a.upper + size * k, x + Dof * a.upper_column[k], sum);

@@ -18,8 +18,9 @@ class BlockSparseMatrix {
   using Vector = Eigen::VectorXd;
 
   // Sets the pattern: one diagonal block per particle and one block (i, j) per pair. `pairs` must be
-  // sorted by (i, j) with i < j, so pair k's block is stored k-th. Diagonal blocks start at zero; the
-  // pair blocks are left unset (zeroing them showed in profiles), so every pair's must be written.
+  // sorted by (i, j) with i < j. Diagonal blocks start at zero; the pair blocks are left unset
+  // (zeroing them showed in profiles), so every pair's must be written with set_pair_block. When the
+  // products will run on several threads, each block's transpose is stored too (block_kernels.hpp).
   template <class PairRange>
   void set_pattern(int block_rows, const PairRange& pairs) {
     rows_ = block_rows;
@@ -38,6 +39,7 @@ class BlockSparseMatrix {
     upper_column_.resize(pairs.size());
     lower_block_.resize(pairs.size());
     lower_column_.resize(pairs.size());
+    lower_slot_.resize(pairs.size());
     fill_.assign(lower_start_.begin(), lower_start_.end() - 1);
     int k = 0;
     // Sorted pairs give each row's lower blocks in increasing i.
@@ -46,15 +48,31 @@ class BlockSparseMatrix {
       const int slot = fill_[p.j]++;
       lower_block_[slot] = k;
       lower_column_[slot] = p.i;
+      lower_slot_[k] = slot;
       ++k;
     }
+    mirrored_ = runs_parallel(rows_);
+    if (mirrored_) lower_.resize(pairs.size());
+  }
+
+  // Pair k's (i, j) block (as ordered in set_pattern); (j, i) is its transpose.
+  void set_pair_block(std::size_t k, const Block& block) {
+    upper_[k] = block;
+    if (mirrored_) lower_[lower_slot_[k]] = block.transpose();
+  }
+
+  // Calls visit(k, first) for the pairs k of row i in the order a pass over the sorted pairs reaches
+  // them: the pairs (c, i) (first = false), then the pairs (i, j) (first = true). A sum gathered per
+  // row this way has the bits of the serial pass, and rows can be summed in parallel.
+  template <class Visit>
+  void for_each_pair_of_row(int i, Visit&& visit) const {
+    for (int slot = lower_start_[i]; slot < lower_start_[i + 1]; ++slot) visit(lower_block_[slot], false);
+    for (int k = upper_start_[i]; k < upper_start_[i + 1]; ++k) visit(k, true);
   }
 
   int block_rows() const { return rows_; }
   Block& diagonal(int i) { return diagonal_[i]; }
   const Block& diagonal(int i) const { return diagonal_[i]; }
-  // The (i, j) block of pair k (as ordered in set_pattern); (j, i) is its transpose.
-  Block& upper(std::size_t k) { return upper_[k]; }
   const Block& upper(std::size_t k) const { return upper_[k]; }
 
   // y = A x
@@ -82,14 +100,17 @@ class BlockSparseMatrix {
             upper_column_.data(),
             lower_start_.data(),
             lower_block_.data(),
-            lower_column_.data()};
+            lower_column_.data(),
+            mirrored_ && !lower_.empty() ? lower_.front().data() : nullptr};
   }
 
   int rows_ = 0;
   std::vector<Block> diagonal_;
   std::vector<Block> upper_;
   std::vector<int> upper_start_, upper_column_;
-  std::vector<int> lower_start_, lower_block_, lower_column_;
+  std::vector<int> lower_start_, lower_block_, lower_column_, lower_slot_;
+  bool mirrored_ = false;     // lower_ holds the transposes
+  std::vector<Block> lower_;  // in row order of the (j, i) blocks
   std::vector<int> fill_;  // set_pattern's scratch, kept to avoid an allocation per step
 };
 

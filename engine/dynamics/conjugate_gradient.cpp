@@ -139,6 +139,15 @@ std::pair<double, double> ConjugateGradient<Dof>::update(double alpha, Eigen::Ve
 }
 
 template <int Dof>
+void ConjugateGradient<Dof>::update_direction(double beta) {
+  // In the update's row ranges: each thread writes the rows it will read next, not the whole vector.
+  for_each_chunk(static_cast<int>(inverse_diagonal_.size()), update_chunk, [&](int, int begin, int end) {
+    const Eigen::Index start = Dof * begin, length = Dof * (end - begin);
+    p_.segment(start, length) = z_.segment(start, length) + beta * p_.segment(start, length);
+  });
+}
+
+template <int Dof>
 SolveReport ConjugateGradient<Dof>::solve(const BlockSparseMatrix<Dof>& matrix, const Eigen::VectorXd& b,
                                           Eigen::VectorXd& x, double tolerance, int max_iterations) {
   SolveReport report;
@@ -175,7 +184,7 @@ SolveReport ConjugateGradient<Dof>::solve(const BlockSparseMatrix<Dof>& matrix, 
       const double alpha = rz / pq;
       const auto [rr, rz_next] = update(alpha, x);
       r_norm = std::sqrt(rr);
-      p_ = z_ + (rz_next / rz) * p_;
+      update_direction(rz_next / rz);
       rz = rz_next;
       ++report.iterations;
     }

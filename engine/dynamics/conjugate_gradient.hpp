@@ -30,6 +30,7 @@ class ConjugateGradient {
   void precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z) const;
   // x += alpha p, r -= alpha q, z = M^-1 r; returns {r . r, r . z}.
   std::pair<double, double> update(double alpha, Eigen::VectorXd& x);
+  void update_direction(double beta);  // p = z + beta p
   static constexpr int update_chunk = 512;  // particles per parallel range and partial sum
   std::vector<Eigen::Matrix<double, Dof, Dof>> inverse_diagonal_;
   Eigen::VectorXd r_, z_, p_, q_;

@@ -382,15 +382,29 @@ class DynamicsImpl final : public Dynamics::Impl {
     return runs_parallel(static_cast<int>(state_.positions.size()));
   }
 
-  // Pair k's blocks into the matrix and its drive into the load. Called in pair order: the diagonal
-  // and load sums have a fixed order.
+  // Pair k's self blocks into the diagonal and its drive into the load. Called in pair order: the
+  // diagonal and load sums have a fixed order.
   void add_pair_resistance(int k, const PairResistanceBlocks<Dof>& block, Vector& load) {
     const LubricatedPair& pair = lubricated_[k];
-    matrix_.upper(k) = block.coupling;
     matrix_.diagonal(pair.i) += block.self_1;
     matrix_.diagonal(pair.j) += block.self_2;
     load.template segment<Dof>(Dof * pair.i) += block.drive.template head<Dof>();
     load.template segment<Dof>(Dof * pair.j) += block.drive.template tail<Dof>();
+  }
+
+  // add_pair_resistance for all pairs at once, each row gathering its own sums (in the same order).
+  void gather_pair_resistance(Vector& load) {
+    for_each_chunk(matrix_.block_rows(), 256, [&](int, int begin, int end) {
+      for (int i = begin; i < end; ++i) {
+        auto& diagonal = matrix_.diagonal(i);
+        auto load_i = load.template segment<Dof>(Dof * i);
+        matrix_.for_each_pair_of_row(i, [&](int k, bool first) {
+          const PairResistanceBlocks<Dof>& block = pair_blocks_[k];
+          diagonal += first ? block.self_1 : block.self_2;
+          load_i += first ? block.drive.template head<Dof>() : block.drive.template tail<Dof>();
+        });
+      }
+    });
   }
 
   // R_lub + R_iso into matrix_, and each lubricated pair's drive into the load (implicit integrators).
@@ -403,10 +417,17 @@ class DynamicsImpl final : public Dynamics::Impl {
     if (pair_loops_in_parallel()) {
       pair_blocks_.resize(count);
 #pragma omp parallel for schedule(static)
-      for (int k = 0; k < count; ++k) pair_blocks_[k] = resistance_of(lubricated_[k]);
-      for (int k = 0; k < count; ++k) add_pair_resistance(k, pair_blocks_[k], load);
+      for (int k = 0; k < count; ++k) {
+        pair_blocks_[k] = resistance_of(lubricated_[k]);
+        matrix_.set_pair_block(k, pair_blocks_[k].coupling);
+      }
+      gather_pair_resistance(load);
     } else {
-      for (int k = 0; k < count; ++k) add_pair_resistance(k, resistance_of(lubricated_[k]), load);
+      for (int k = 0; k < count; ++k) {
+        const PairResistanceBlocks<Dof> block = resistance_of(lubricated_[k]);
+        matrix_.set_pair_block(k, block.coupling);
+        add_pair_resistance(k, block, load);
+      }
     }
     for (int i = 0; i < n; ++i) {
       auto& block = matrix_.diagonal(i);

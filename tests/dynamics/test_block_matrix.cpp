@@ -1,6 +1,6 @@
-// The symmetric block matrix's product against a block-by-block reference, and its bitwise guarantees: the
-// serial scatter and the row-parallel gather give the same bits, and so do the baseline and AVX2
-// builds of the kernels (on CPUs that have AVX2).
+// The symmetric block matrix's product against a block-by-block reference, and its bitwise
+// guarantees: the serial scatter and the row-parallel gathers give the same bits, and so do the
+// baseline and AVX2 builds of the kernels (on CPUs that have AVX2).
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -38,8 +38,9 @@ struct RandomSystem {
     for (const auto& [i, j] : unique) pairs.push_back({i, j});
     matrix.set_pattern(n, pairs);
     for (std::size_t k = 0; k < pairs.size(); ++k) {
-      auto& block = matrix.upper(k);
+      Eigen::Matrix<double, Dof, Dof> block;
       for (int e = 0; e < Dof * Dof; ++e) block.data()[e] = g(rng);
+      matrix.set_pair_block(k, block);
     }
     for (int i = 0; i < n; ++i) {
       auto& block = matrix.diagonal(i);
@@ -80,18 +81,33 @@ TEST(BlockSparseMatrix, ProductMatchesABlockByBlockSumSerialAndParallel) {
   }
 }
 
-TEST(BlockSparseMatrix, ScatterAndRowGatherGiveTheSameBits) {
-  // A system above the parallel threshold multiplied with 1 thread (scatter) and with 2 (gather).
-  const RandomSystem<6> s(parallel_minimum_particles + 500, 11);
-  Eigen::VectorXd one_thread, two_threads;
 #ifdef _OPENMP
+// The three products: one thread scatters over the upper blocks; threads gather from the stored
+// transposes (pattern set with threads) or from the upper blocks of other rows (pattern set with one).
+template <int Dof>
+void expect_every_product_gives_the_same_bits() {
   const int threads = omp_get_max_threads();
-  omp_set_num_threads(1);
-  s.matrix.multiply(s.x, one_thread);
+  const int n = parallel_minimum_particles + 500;
   omp_set_num_threads(2);
-  s.matrix.multiply(s.x, two_threads);
+  const RandomSystem<Dof> mirrored(n, 11);
+  omp_set_num_threads(1);
+  const RandomSystem<Dof> upper_only(n, 11);
+  Eigen::VectorXd scattered, gathered_from_transposes, gathered_from_upper;
+  mirrored.matrix.multiply(mirrored.x, scattered);
+  omp_set_num_threads(2);
+  mirrored.matrix.multiply(mirrored.x, gathered_from_transposes);
+  upper_only.matrix.multiply(upper_only.x, gathered_from_upper);
   omp_set_num_threads(threads);
-  EXPECT_TRUE(same_bits(one_thread, two_threads));
+  EXPECT_TRUE(same_bits(scattered, gathered_from_transposes)) << "Dof " << Dof;
+  EXPECT_TRUE(same_bits(scattered, gathered_from_upper)) << "Dof " << Dof;
+  EXPECT_LE((scattered - mirrored.reference).norm(), 1e-12 * mirrored.reference.norm());
+}
+#endif
+
+TEST(BlockSparseMatrix, ScatterAndBothRowGathersGiveTheSameBits) {
+#ifdef _OPENMP
+  expect_every_product_gives_the_same_bits<3>();
+  expect_every_product_gives_the_same_bits<6>();
 #else
   GTEST_SKIP() << "built without OpenMP: only the scatter product exists";
 #endif
@@ -122,7 +138,7 @@ TEST(BlockSparseMatrix, BaselineAndAvx2PreconditionersGiveTheSameSolve) {
   // A positive definite system: the random system's pattern with diagonally dominant blocks.
   RandomSystem<6> s(300, 31);
   for (int i = 0; i < 300; ++i) s.matrix.diagonal(i) = 40.0 * Eigen::Matrix<double, 6, 6>::Identity();
-  for (std::size_t k = 0; k < s.pairs.size(); ++k) s.matrix.upper(k) *= 0.5;
+  for (std::size_t k = 0; k < s.pairs.size(); ++k) s.matrix.set_pair_block(k, 0.5 * s.matrix.upper(k));
   Eigen::VectorXd fast, slow;
   for (bool baseline : {false, true}) {
     block_kernels::use_baseline(baseline);

@@ -22,7 +22,7 @@ BlockSparseMatrix<3> chain_matrix(int n, double coupling) {
     Vec3 n_vec(g(rng), g(rng), g(rng));
     n_vec.normalize();
     const Mat3 block = coupling * n_vec * n_vec.transpose();
-    m.upper(k) = -block;
+    m.set_pair_block(k, -block);
     m.diagonal(pairs[k].i) += block;
     m.diagonal(pairs[k].j) += block;
   }
@@ -115,7 +115,7 @@ TEST(ConjugateGradient, SingularButConsistentPairSystemSolves) {
   const Mat3 block = 7.5 * n * n.transpose();
   m.diagonal(0) = block;
   m.diagonal(1) = block;
-  m.upper(0) = -block;
+  m.set_pair_block(0, -block);
   Eigen::VectorXd b(6);
   b << n, -n;  // equal and opposite loads along the line of centres
   ConjugateGradient<3> cg;

@@ -1,0 +1,70 @@
+// Above parallel_minimum_particles the pair loops, the assembly and the solver run on threads, and
+// on one thread they take cheaper serial forms (scatter product, blocks written in place). Every
+// sum keeps its order, so a step gives the same bits on 1 and on 2 threads.
+#include "tests/physics/shear_fixtures.hpp"
+
+#include <cstring>
+
+#include "engine/config/configuration.hpp"
+#include "engine/core/parallel.hpp"
+
+using namespace froth;
+using namespace froth::testing;
+
+namespace {
+
+struct Snapshot {
+  Positions positions;
+  Mat3 stress;
+};
+
+Snapshot run_steps(const Case& c, int threads, int steps) {
+#ifdef _OPENMP
+  const int previous = omp_get_max_threads();
+  omp_set_num_threads(threads);
+#endif
+  Dynamics d(c, box_of(c), c.particles.positions);
+  for (int s = 0; s < steps; ++s) d.step(true);
+  Snapshot out{d.positions(), d.stress().total()};
+#ifdef _OPENMP
+  omp_set_num_threads(previous);
+#endif
+  return out;
+}
+
+bool same_bits(const Snapshot& a, const Snapshot& b) {
+  if (a.positions.size() != b.positions.size()) return false;
+  for (std::size_t i = 0; i < a.positions.size(); ++i)
+    if (std::memcmp(a.positions[i].data(), b.positions[i].data(), sizeof(double) * 3) != 0) return false;
+  return std::memcmp(a.stress.data(), b.stress.data(), sizeof(double) * 9) == 0;
+}
+
+Case large_case(const std::string& kind, const std::string& integrator) {
+  ConfigurationRequest request;
+  request.radius = 0.7;
+  request.phi = 0.3;
+  request.count = parallel_minimum_particles + 200;
+  request.seed = 8;
+  const InitialConfiguration base = build_configuration(request);
+  return load_case({{"scene", "shear"},
+                    {"particles", {{"kind", kind}, {"radius", 0.7}, {"positions", positions_json(base.positions)},
+                                   {"box", base.box_lengths.x()}}},
+                    {"flow", {{"viscosity", 1.3}, {"shear_rate", 0.8}}},
+                    {"run", {{"integrator", integrator}, {"dt", 1e-3}, {"strain", 0.01}}}});
+}
+
+}  // namespace
+
+TEST(ThreadIndependence, OneAndTwoThreadsGiveTheSameBits) {
+#ifndef _OPENMP
+  GTEST_SKIP() << "built without OpenMP";
+#endif
+  for (const auto& [kind, integrator] : {std::pair{"sphere", "euler"}, std::pair{"bubble", "midpoint"},
+                                         std::pair{"sphere", "inertial"}}) {
+    const Case c = large_case(kind, integrator);
+    const Snapshot one = run_steps(c, 1, 4);
+    const Snapshot two = run_steps(c, 2, 4);
+    EXPECT_TRUE(same_bits(one, two)) << kind << " " << integrator;
+    EXPECT_GT(std::abs(one.stress(0, 1)), 0.0) << kind << " " << integrator;
+  }
+}

@@ -7,6 +7,9 @@ target_link_libraries(froth_engine PUBLIC froth_options Eigen3::Eigen nlohmann_j
 target_include_directories(froth_engine SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(froth_engine PUBLIC ${HDF5_C_DEFINITIONS})
 # The solver kernels' second build; chosen at run time only on CPUs with AVX2 (block_kernels.cpp).
-# No -mfma: fused multiply-adds would round differently from the baseline build.
+# No -mfma: fused multiply-adds would round differently from the baseline build. -fno-math-errno lets
+# square roots vectorise (their arguments are positive; errno is never read).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/dynamics/block_kernels_baseline.cpp
+                            PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/dynamics/block_kernels_avx2.cpp
-                            PROPERTIES COMPILE_OPTIONS "-mavx2")
+                            PROPERTIES COMPILE_OPTIONS "-mavx2;-fno-math-errno")

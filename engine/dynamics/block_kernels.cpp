@@ -14,6 +14,8 @@ namespace froth::block_kernels {
   template <int Dof>                                                                             \
   void update_rows(const double* inverse_blocks, double alpha, const double* p, const double* q, \
                    double* x, double* r, double* z, int begin, int end, double* sums);           \
+  template <int Dof>                                                                             \
+  void invert_blocks(const double* blocks, double* inverses, unsigned char* ok, int begin, int end); \
   }
 FROTH_DECLARE_KERNELS(baseline)
 FROTH_DECLARE_KERNELS(avx2)
@@ -74,12 +76,22 @@ void cg_update_rows(const double* inverse_blocks, double alpha, const double* p,
     baseline::update_rows<Dof>(inverse_blocks, alpha, p, q, x, r, z, begin, end, sums);
 }
 
+template <int Dof>
+void invert_blocks(const double* blocks, double* inverses, unsigned char* ok, int begin, int end) {
+  if (avx2_selected())
+    avx2::invert_blocks<Dof>(blocks, inverses, ok, begin, end);
+  else
+    baseline::invert_blocks<Dof>(blocks, inverses, ok, begin, end);
+}
+
 template void symmetric_product_rows<3>(const SymmetricRows&, const double*, double*, int, int);
 template void symmetric_product_rows<6>(const SymmetricRows&, const double*, double*, int, int);
 template void symmetric_product_scatter<3>(const SymmetricRows&, const double*, double*);
 template void symmetric_product_scatter<6>(const SymmetricRows&, const double*, double*);
 template void block_diagonal_product<3>(const double*, const double*, double*, int, int);
 template void block_diagonal_product<6>(const double*, const double*, double*, int, int);
+template void invert_blocks<3>(const double*, double*, unsigned char*, int, int);
+template void invert_blocks<6>(const double*, double*, unsigned char*, int, int);
 template void cg_update_rows<3>(const double*, double, const double*, const double*, double*, double*, double*, int,
                                 int, double[2]);
 template void cg_update_rows<6>(const double*, double, const double*, const double*, double*, double*, double*, int,

@@ -39,6 +39,12 @@ template <int Dof>
 void cg_update_rows(const double* inverse_blocks, double alpha, const double* p, const double* q, double* x,
                     double* r, double* z, int begin, int end, double sums[2]);
 
+// inverses_i = blocks_i^-1 for symmetric positive definite blocks [begin, end), through Cholesky
+// factors; ok_i = 0 where a pivot is not positive or the pivots' spread flags a numerically singular
+// block (inverses_i is then meaningless: the caller inverts it another way).
+template <int Dof>
+void invert_blocks(const double* blocks, double* inverses, unsigned char* ok, int begin, int end);
+
 // Which build runs here: "avx2" or "baseline".
 const char* instruction_set();
 // Force the baseline build (tests compare the two); returns whether AVX2 was in use.

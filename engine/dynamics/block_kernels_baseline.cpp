@@ -14,4 +14,6 @@ template void update_rows<3>(const double*, double, const double*, const double*
                              double*);
 template void update_rows<6>(const double*, double, const double*, const double*, double*, double*, double*, int, int,
                              double*);
+template void invert_blocks<3>(const double*, double*, unsigned char*, int, int);
+template void invert_blocks<6>(const double*, double*, unsigned char*, int, int);
 }  // namespace froth::block_kernels::baseline

@@ -101,3 +101,82 @@ void update_rows(const double* inverse_blocks, double alpha, const double* p, co
   sums[0] = rr;
   sums[1] = rz;
 }
+
+// Inverts `lanes` symmetric positive definite blocks at once through their Cholesky factors: every
+// statement below runs over the lanes, so the square roots and divisions, whose latency bounds a
+// one-block inverse, go four at a time. A lane whose pivot is not positive or whose pivots' spread
+// flags a numerically singular block is marked not ok (its output is then meaningless).
+template <int Dof>
+inline void invert_lanes(const double (&block)[Dof * Dof][4], double (&inverse)[Dof * Dof][4], bool (&ok)[4]) {
+  constexpr int lanes = 4;
+  double lower[Dof][Dof][lanes] = {};
+  double reciprocal_pivot[Dof][lanes];
+  double smallest[lanes], largest[lanes];
+  for (int l = 0; l < lanes; ++l) {
+    smallest[l] = __builtin_inf();
+    largest[l] = 0.0;
+    ok[l] = true;
+  }
+  for (int j = 0; j < Dof; ++j) {
+    double pivot_squared[lanes];
+    for (int l = 0; l < lanes; ++l) pivot_squared[l] = block[j * Dof + j][l];
+    for (int k = 0; k < j; ++k)
+      for (int l = 0; l < lanes; ++l) pivot_squared[l] = pivot_squared[l] - lower[j][k][l] * lower[j][k][l];
+    double pivot[lanes];
+    for (int l = 0; l < lanes; ++l) {
+      ok[l] = ok[l] && pivot_squared[l] > 0.0;
+      pivot_squared[l] = pivot_squared[l] > 0.0 ? pivot_squared[l] : 1.0;
+    }
+    for (int l = 0; l < lanes; ++l) pivot[l] = __builtin_sqrt(pivot_squared[l]);
+    for (int l = 0; l < lanes; ++l) {
+      lower[j][j][l] = pivot[l];
+      reciprocal_pivot[j][l] = 1.0 / pivot[l];
+      smallest[l] = pivot[l] < smallest[l] ? pivot[l] : smallest[l];
+      largest[l] = pivot[l] > largest[l] ? pivot[l] : largest[l];
+    }
+    for (int i = j + 1; i < Dof; ++i) {
+      double sum[lanes];
+      for (int l = 0; l < lanes; ++l) sum[l] = block[j * Dof + i][l];
+      for (int k = 0; k < j; ++k)
+        for (int l = 0; l < lanes; ++l) sum[l] = sum[l] - lower[i][k][l] * lower[j][k][l];
+      for (int l = 0; l < lanes; ++l) lower[i][j][l] = sum[l] * reciprocal_pivot[j][l];
+    }
+  }
+  for (int l = 0; l < lanes; ++l) ok[l] = ok[l] && smallest[l] > 1e-6 * largest[l];
+  double lower_inverse[Dof][Dof][lanes] = {};  // L^-1, lower triangular
+  for (int j = 0; j < Dof; ++j) {
+    for (int l = 0; l < lanes; ++l) lower_inverse[j][j][l] = reciprocal_pivot[j][l];
+    for (int i = j + 1; i < Dof; ++i) {
+      double sum[lanes] = {};
+      for (int k = j; k < i; ++k)
+        for (int l = 0; l < lanes; ++l) sum[l] = sum[l] - lower[i][k][l] * lower_inverse[k][j][l];
+      for (int l = 0; l < lanes; ++l) lower_inverse[i][j][l] = sum[l] * reciprocal_pivot[i][l];
+    }
+  }
+  for (int i = 0; i < Dof; ++i)  // A^-1 = L^-T L^-1
+    for (int j = i; j < Dof; ++j) {
+      double sum[lanes] = {};
+      for (int k = j; k < Dof; ++k)
+        for (int l = 0; l < lanes; ++l) sum[l] = sum[l] + lower_inverse[k][i][l] * lower_inverse[k][j][l];
+      for (int l = 0; l < lanes; ++l) inverse[j * Dof + i][l] = inverse[i * Dof + j][l] = sum[l];
+    }
+}
+
+template <int Dof>
+void invert_blocks(const double* blocks, double* inverses, unsigned char* ok, int begin, int end) {
+  constexpr int size = Dof * Dof, lanes = 4;
+  for (int first = begin; first < end; first += lanes) {
+    double block[size][lanes], inverse[size][lanes];
+    bool lane_ok[lanes];
+    for (int l = 0; l < lanes; ++l) {
+      const bool present = first + l < end;  // missing lanes invert the identity
+      for (int e = 0; e < size; ++e)
+        block[e][l] = present ? blocks[size * (first + l) + e] : (e % (Dof + 1) == 0 ? 1.0 : 0.0);
+    }
+    invert_lanes<Dof>(block, inverse, lane_ok);
+    for (int l = 0; l < lanes && first + l < end; ++l) {
+      for (int e = 0; e < size; ++e) inverses[size * (first + l) + e] = inverse[e][l];
+      ok[first + l] = lane_ok[l] ? 1 : 0;
+    }
+  }
+}

@@ -25,63 +25,13 @@ double deterministic_dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 
 namespace {
 
-// Inverse of a symmetric positive definite block through its Cholesky factor L, written out for the
-// fixed block size: Eigen's LLT::solve(Identity) goes through its general triangular solver, which took
-// about 15 % of an inertialess step on 6x6 blocks. Returns false when a pivot is not positive or the
-// pivots' spread (which bounds the conditioning) flags a numerically singular block.
+// The preconditioner's inverse of a diagonal block that Cholesky refused. A block can be singular
+// (a bubble with no far field resists only along its pairs' normals): then the pseudo-inverse, so
+// that directions without resistance are left to the solver, which handles a consistent singular
+// system.
 template <int Dof>
-bool cholesky_inverse(const Eigen::Matrix<double, Dof, Dof>& block, Eigen::Matrix<double, Dof, Dof>& inverse) {
-  double lower[Dof][Dof] = {};
-  double reciprocal_pivot[Dof];  // 1 / L_jj: one division per row instead of one per entry
-  double smallest_pivot = INFINITY, largest_pivot = 0;
-#pragma GCC unroll 6
-  for (int j = 0; j < Dof; ++j) {
-    double pivot_squared = block(j, j);
-    for (int k = 0; k < j; ++k) pivot_squared -= lower[j][k] * lower[j][k];
-    if (!(pivot_squared > 0)) return false;
-    const double pivot = std::sqrt(pivot_squared);
-    lower[j][j] = pivot;
-    reciprocal_pivot[j] = 1.0 / pivot;
-    smallest_pivot = std::min(smallest_pivot, pivot);
-    largest_pivot = std::max(largest_pivot, pivot);
-#pragma GCC unroll 6
-    for (int i = j + 1; i < Dof; ++i) {
-      double sum = block(i, j);
-      for (int k = 0; k < j; ++k) sum -= lower[i][k] * lower[j][k];
-      lower[i][j] = sum * reciprocal_pivot[j];
-    }
-  }
-  if (!(smallest_pivot > 1e-6 * largest_pivot)) return false;
-  double lower_inverse[Dof][Dof] = {};  // L^-1, lower triangular
-#pragma GCC unroll 6
-  for (int j = 0; j < Dof; ++j) {
-    lower_inverse[j][j] = reciprocal_pivot[j];
-#pragma GCC unroll 6
-    for (int i = j + 1; i < Dof; ++i) {
-      double sum = 0;
-      for (int k = j; k < i; ++k) sum -= lower[i][k] * lower_inverse[k][j];
-      lower_inverse[i][j] = sum * reciprocal_pivot[i];
-    }
-  }
-#pragma GCC unroll 6
-  for (int i = 0; i < Dof; ++i)  // A^-1 = L^-T L^-1
-#pragma GCC unroll 6
-    for (int j = i; j < Dof; ++j) {
-      double sum = 0;
-      for (int k = j; k < Dof; ++k) sum += lower_inverse[k][i] * lower_inverse[k][j];
-      inverse(i, j) = inverse(j, i) = sum;
-    }
-  return true;
-}
-
-// Inverse of a diagonal block for the preconditioner. A block can be singular (a bubble with no far
-// field resists only along its pairs' normals): then the pseudo-inverse, so that directions without
-// resistance are left to the solver, which handles a consistent singular system.
-template <int Dof>
-Eigen::Matrix<double, Dof, Dof> block_inverse(const Eigen::Matrix<double, Dof, Dof>& block) {
+Eigen::Matrix<double, Dof, Dof> pseudo_inverse(const Eigen::Matrix<double, Dof, Dof>& block) {
   using Block = Eigen::Matrix<double, Dof, Dof>;
-  Block inverse;
-  if (cholesky_inverse(block, inverse)) return inverse;
   const Eigen::SelfAdjointEigenSolver<Block> eigen(block);
   const auto& values = eigen.eigenvalues();
   const double largest = values.cwiseAbs().maxCoeff();
@@ -97,13 +47,15 @@ template <int Dof>
 void ConjugateGradient<Dof>::prepare(const BlockSparseMatrix<Dof>& matrix) {
   const int n = matrix.block_rows();
   inverse_diagonal_.resize(n);
-#pragma omp parallel for schedule(static) if (runs_parallel(n))
-  for (int i = 0; i < n; ++i) {
-    const auto& block = matrix.diagonal(i);
-    // A zero block (a particle with no resistance at all) cannot be inverted: leave the identity so
-    // the solver, not the preconditioner, reports the singular system.
-    inverse_diagonal_[i] = block_inverse(block);
-  }
+  invertible_.resize(n);
+  if (n == 0) return;
+  const double* blocks = matrix.diagonal(0).data();
+  double* inverses = inverse_diagonal_.front().data();
+  for_each_chunk(n, update_chunk, [&](int, int begin, int end) {
+    block_kernels::invert_blocks<Dof>(blocks, inverses, invertible_.data(), begin, end);
+    for (int i = begin; i < end; ++i)
+      if (!invertible_[i]) inverse_diagonal_[i] = pseudo_inverse(matrix.diagonal(i));
+  });
 }
 
 template <int Dof>

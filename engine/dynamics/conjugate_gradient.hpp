@@ -33,6 +33,7 @@ class ConjugateGradient {
   void update_direction(double beta);  // p = z + beta p
   static constexpr int update_chunk = 512;  // particles per parallel range and partial sum
   std::vector<Eigen::Matrix<double, Dof, Dof>> inverse_diagonal_;
+  std::vector<unsigned char> invertible_;  // per block: Cholesky succeeded
   Eigen::VectorXd r_, z_, p_, q_;
   std::vector<double> chunk_sums_;
 };

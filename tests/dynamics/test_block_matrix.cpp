@@ -152,3 +152,46 @@ TEST(BlockSparseMatrix, BaselineAndAvx2PreconditionersGiveTheSameSolve) {
   block_kernels::use_baseline(false);
   EXPECT_TRUE(same_bits(fast, slow));
 }
+
+template <int Dof>
+void expect_block_inverses_match_eigen() {
+  using Block = Eigen::Matrix<double, Dof, Dof>;
+  std::mt19937_64 rng(41);
+  std::normal_distribution<double> g;
+  const int n = 11;  // not a multiple of the 4 lanes
+  std::vector<Block> blocks(n), inverses(n), baseline_inverses(n);
+  for (int i = 0; i < n; ++i) {
+    Block a;
+    for (int e = 0; e < Dof * Dof; ++e) a.data()[e] = g(rng);
+    blocks[i] = a * a.transpose() + 0.1 * Block::Identity();
+  }
+  Block rank_one = Block::Zero();  // singular: Cholesky must refuse it
+  rank_one(0, 0) = 2.0;
+  blocks[5] = rank_one;
+  blocks[9] = -Block::Identity();  // not positive definite
+  std::vector<unsigned char> ok(n), baseline_ok(n);
+  block_kernels::invert_blocks<Dof>(blocks[0].data(), inverses[0].data(), ok.data(), 0, n);
+  for (int i = 0; i < n; ++i) {
+    if (i == 5 || i == 9) {
+      EXPECT_EQ(ok[i], 0) << "block " << i;
+      continue;
+    }
+    ASSERT_EQ(ok[i], 1) << "block " << i;
+    EXPECT_LE((inverses[i] * blocks[i] - Block::Identity()).norm(), 1e-9) << "block " << i;
+    EXPECT_EQ(inverses[i], inverses[i].transpose()) << "block " << i;
+  }
+  if (!__builtin_cpu_supports("avx2")) return;
+  block_kernels::use_baseline(true);
+  block_kernels::invert_blocks<Dof>(blocks[0].data(), baseline_inverses[0].data(), baseline_ok.data(), 0, n);
+  block_kernels::use_baseline(false);
+  EXPECT_EQ(ok, baseline_ok);
+  for (int i = 0; i < n; ++i) {
+    if (!ok[i]) continue;
+    EXPECT_EQ(std::memcmp(inverses[i].data(), baseline_inverses[i].data(), sizeof(Block)), 0) << i;
+  }
+}
+
+TEST(BlockKernels, InvertsBlocksLikeEigenAndRefusesSingularOnes) {
+  expect_block_inverses_match_eigen<3>();
+  expect_block_inverses_match_eigen<6>();
+}

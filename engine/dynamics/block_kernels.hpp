@@ -8,8 +8,8 @@ namespace froth::block_kernels {
 // A symmetric block matrix with each off-diagonal block stored once, as (i, j) with i < j.
 // Row i's products visit: the blocks (c, i), c < i, transposed, in increasing c; the diagonal block;
 // the blocks (i, j), j > i, in increasing j. Every product, serial or parallel, sums in that order.
-// Row-parallel products read better from stored transposes (contiguous per row) than from the upper
-// blocks of other rows; both give the same bits.
+// Row-parallel products read better from copies of those blocks stored in row order (contiguous per
+// row) than from the upper blocks of other rows; both give the same bits.
 struct SymmetricRows {
   int rows = 0;
   const double* diagonal = nullptr;    // rows blocks
@@ -19,7 +19,7 @@ struct SymmetricRows {
   const int* lower_start = nullptr;    // rows + 1 offsets into lower_block / lower_column
   const int* lower_block = nullptr;    // for row j: the upper block (c, j), c < j
   const int* lower_column = nullptr;   // its c
-  const double* lower = nullptr;       // optional: those blocks' transposes stored in row j's order
+  const double* lower = nullptr;       // optional: copies of those blocks in row j's order
 };
 
 // y = A x on rows [begin, end), each row gathering its own sum (row ranges may run in parallel).

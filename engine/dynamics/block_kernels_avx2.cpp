@@ -1,4 +1,6 @@
 // The AVX2 build (compiled with -mavx2, no FMA) of the solver kernels (block_kernels.hpp).
+#include <immintrin.h>
+
 #include "engine/dynamics/block_kernels.hpp"
 
 namespace froth::block_kernels::avx2 {

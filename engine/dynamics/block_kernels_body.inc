@@ -12,16 +12,48 @@ inline void add_block_product(const double* __restrict block, const double* __re
   for (int r = 0; r < Dof; ++r) sum[r] = sum[r] + t[r];
 }
 
-// sum += block^T x: entry c is column c dotted with x, summed in the order add_block_product sums
-// a row of the transpose, so a stored transpose multiplied directly gives the same bits.
+// sum += block^T x: entry c is column c dotted with x, summed pairwise:
+// ((b0 x0 + b1 x1) + (b2 x2 + b3 x3)) + (b4 x4 + b5 x5) for Dof 6, (b0 x0 + b1 x1) + b2 x2 for Dof 3.
 template <int Dof>
 inline void add_transposed_product(const double* __restrict block, const double* __restrict x,
                                    double* __restrict sum) {
-  double t[Dof];
-  for (int c = 0; c < Dof; ++c) t[c] = block[c * Dof] * x[0];
-  for (int r = 1; r < Dof; ++r)
-    for (int c = 0; c < Dof; ++c) t[c] = t[c] + block[c * Dof + r] * x[r];
-  for (int c = 0; c < Dof; ++c) sum[c] = sum[c] + t[c];
+#if defined(__AVX2__)
+  if constexpr (Dof == 6) {
+    // Four columns' dot products at once: horizontal adds pair the products exactly as written above.
+    const __m256d x_head = _mm256_loadu_pd(x);
+    const __m128d x_tail = _mm_loadu_pd(x + 4);
+    __m256d head[4];
+    __m128d tail[4];
+    for (int c = 0; c < 4; ++c) {
+      head[c] = _mm256_mul_pd(_mm256_loadu_pd(block + 6 * c), x_head);
+      tail[c] = _mm_mul_pd(_mm_loadu_pd(block + 6 * c + 4), x_tail);
+    }
+    const __m256d h01 = _mm256_hadd_pd(head[0], head[1]);  // (p0+p1, q0+q1, p2+p3, q2+q3)
+    const __m256d h23 = _mm256_hadd_pd(head[2], head[3]);
+    const __m256d first_pairs = _mm256_permute2f128_pd(h01, h23, 0x20);
+    const __m256d second_pairs = _mm256_permute2f128_pd(h01, h23, 0x31);
+    const __m256d heads = _mm256_add_pd(first_pairs, second_pairs);
+    const __m256d tails = _mm256_set_m128d(_mm_hadd_pd(tail[2], tail[3]), _mm_hadd_pd(tail[0], tail[1]));
+    _mm256_storeu_pd(sum, _mm256_add_pd(_mm256_loadu_pd(sum), _mm256_add_pd(heads, tails)));
+    for (int c = 4; c < 6; ++c) {
+      const double* column = block + 6 * c;
+      const double t = ((column[0] * x[0] + column[1] * x[1]) + (column[2] * x[2] + column[3] * x[3])) +
+                       (column[4] * x[4] + column[5] * x[5]);
+      sum[c] = sum[c] + t;
+    }
+    return;
+  }
+#endif
+  for (int c = 0; c < Dof; ++c) {
+    const double* column = block + c * Dof;
+    double t;
+    if constexpr (Dof == 6)
+      t = ((column[0] * x[0] + column[1] * x[1]) + (column[2] * x[2] + column[3] * x[3])) +
+          (column[4] * x[4] + column[5] * x[5]);
+    else
+      t = (column[0] * x[0] + column[1] * x[1]) + column[2] * x[2];
+    sum[c] = sum[c] + t;
+  }
 }
 
 template <int Dof>
@@ -31,10 +63,8 @@ void product_rows(const froth::block_kernels::SymmetricRows& a, const double* x,
     double sum[Dof] = {};
     for (int k = a.lower_start[i]; k < a.lower_start[i + 1]; ++k) {
       const double* x_c = x + Dof * a.lower_column[k];
-      if (a.lower != nullptr)
-        add_block_product<Dof>(a.lower + size * k, x_c, sum);
-      else
-        add_transposed_product<Dof>(a.upper + size * a.lower_block[k], x_c, sum);
+      const double* block = a.lower != nullptr ? a.lower + size * k : a.upper + size * a.lower_block[k];
+      add_transposed_product<Dof>(block, x_c, sum);
     }
     add_block_product<Dof>(a.diagonal + size * i, x + Dof * i, sum);
     for (int k = a.upper_start[i]; k < a.upper_start[i + 1]; ++k)

@@ -20,7 +20,7 @@ class BlockSparseMatrix {
   // Sets the pattern: one diagonal block per particle and one block (i, j) per pair. `pairs` must be
   // sorted by (i, j) with i < j. Diagonal blocks start at zero; the pair blocks are left unset
   // (zeroing them showed in profiles), so every pair's must be written with set_pair_block. When the
-  // products will run on several threads, each block's transpose is stored too (block_kernels.hpp).
+  // products will run on several threads, each block is also copied into its lower row's order.
   template <class PairRange>
   void set_pattern(int block_rows, const PairRange& pairs) {
     rows_ = block_rows;
@@ -58,7 +58,7 @@ class BlockSparseMatrix {
   // Pair k's (i, j) block (as ordered in set_pattern); (j, i) is its transpose.
   void set_pair_block(std::size_t k, const Block& block) {
     upper_[k] = block;
-    if (mirrored_) lower_[lower_slot_[k]] = block.transpose();
+    if (mirrored_) lower_[lower_slot_[k]] = block;
   }
 
   // Calls visit(k, first) for the pairs k of row i in the order a pass over the sorted pairs reaches
@@ -109,8 +109,8 @@ class BlockSparseMatrix {
   std::vector<Block> upper_;
   std::vector<int> upper_start_, upper_column_;
   std::vector<int> lower_start_, lower_block_, lower_column_, lower_slot_;
-  bool mirrored_ = false;     // lower_ holds the transposes
-  std::vector<Block> lower_;  // in row order of the (j, i) blocks
+  bool mirrored_ = false;     // lower_ holds copies of the upper blocks
+  std::vector<Block> lower_;  // in row order of the (j, i) blocks, read transposed
   std::vector<int> fill_;  // set_pattern's scratch, kept to avoid an allocation per step
 };
 

@@ -109,17 +109,19 @@ void pair_blocks(benchmark::State& state, int count, double phi) {
 
 // ---- BSR fill (set_pattern + block writes), per lubricated pair ------------------------------------
 // B = 8 Dof^2 bytes per block (288 / 72). Compulsory per pair: read the pair (32 B) and its
-// (2 Dof)^2 resistance (4B), write its two off-diagonal blocks (2B), its column indices (8 B) and
-// pair slot (8 B): 6B + 48 B. Per particle: write the diagonal block (B) and row_start (4 B).
-// What the code moves besides (the headroom a leaner fill could take): set_pattern reads the pair list
-// three times and zeroes every block before it is written (2B per pair, B per particle), the
-// diagonal quarters are read again in the serial loop (2B) and accumulated read+write (4B), the far
-// field reads+writes the diagonal (2B per particle): about 14B per pair in all, 2.3 x the compulsory.
+// (2 Dof)^2 resistance (4B), write its one stored off-diagonal block (B; the transpose is stored too
+// only for threaded products), its column index (4 B) and its lower-row entry (block, column and
+// slot: 12 B): 5B + 48 B. Per particle: write the diagonal block (B) and two row starts (8 B).
+// What the code moves besides: set_pattern reads the pair list twice and zeroes the diagonal blocks
+// before they are accumulated (B per particle), the diagonal quarters are read again in the serial
+// loop (2B per pair) and accumulated read+write (4B), the far field reads+writes the diagonal (2B per
+// particle). This kernel fills from the 12x12 PairResistance; the engine fills from the blocks
+// (PairResistanceBlocks), reading 3B + drive instead of 4B per pair.
 // Flops: 2 Dof^2 per pair (diagonal +=), 3 (bubble) / 6 (sphere) per particle (far field).
 template <int Dof>
 Cost fill_cost(int n, double pairs) {
   const double block = 8.0 * Dof * Dof;
-  return {pairs, pairs * (6 * block + 48) + n * (block + 4), pairs * 2.0 * Dof * Dof + n * Dof};
+  return {pairs, pairs * (5 * block + 48) + n * (block + 8), pairs * 2.0 * Dof * Dof + n * Dof};
 }
 
 template <int Dof>
@@ -135,16 +137,20 @@ void bsr_fill(benchmark::State& state, int count, double phi) {
 }
 
 // ---- BSR matrix-vector product, per stored block ---------------------------------------------------
-// Per stored block: the block (8 Dof^2: 288 B / 72 B), the x segment it multiplies (8 Dof: 48 / 24 B;
-// counted per block as the task asks, though x (N Dof doubles, <= 384 kB here) is mostly cached, so
-// this is an upper bound of the x traffic), its column index (4 B, off-diagonal blocks only);
-// per block row: y segment written (8 Dof) and row_start (4 B). Flops: 2 Dof^2 per block
-// (72 / 18: Dof^2 multiplies and Dof^2 adds, the first product's adds into zero included).
+// Symmetric storage: each pair's block is stored once and, on one thread, read once and applied twice
+// (y_i += A_ij x_j, y_j += A_ij^T x_i). Per stored block: the block (8 Dof^2: 288 B / 72 B) and the x
+// segments it multiplies (8 Dof per product: 48 / 24 B; counted per product as the task asks, though
+// x (N Dof doubles, <= 384 kB here) is mostly cached, so this is an upper bound of the x traffic);
+// off-diagonal blocks also their column index (4 B). Per block row: y segment written (8 Dof) and its
+// row start (4 B). Flops: 2 Dof^2 per product: 72 / 18 for a diagonal block, twice that for an
+// off-diagonal one. With threads the product gathers per row from stored transposes instead, reading
+// each off-diagonal block's bytes twice: the counts below are the one-thread ones.
 template <int Dof>
 Cost multiply_cost(int n, double stored_blocks) {
   const double off_diagonal = stored_blocks - n;
-  return {stored_blocks, stored_blocks * 8.0 * (Dof * Dof + Dof) + off_diagonal * 4 + n * (8.0 * Dof + 4),
-          stored_blocks * 2.0 * Dof * Dof};
+  const double block = 8.0 * Dof * Dof, segment = 8.0 * Dof;
+  return {stored_blocks, n * (block + segment) + off_diagonal * (block + 2 * segment + 4) + n * (segment + 4),
+          n * 2.0 * Dof * Dof + off_diagonal * 4.0 * Dof * Dof};
 }
 
 template <int Dof>
@@ -163,16 +169,16 @@ void bsr_multiply(benchmark::State& state, int count, double phi) {
 // prepare: per particle read the diagonal block and write its inverse (2 x 8 Dof^2); Cholesky
 // Dof^3 / 3 + two triangular solves with Dof right-hand sides 2 Dof^3 = 7/3 Dof^3 flops (504 / 63),
 // the pseudo-inverse fallback (singular blocks) not counted.
-// One iteration (n = N Dof unknowns): the product (multiply_cost) + p.q 16n + x += a p 24n +
-// r -= a q 24n + r.r 16n + preconditioner (blocks 8 Dof^2 N, r and z 16n) + r.z 16n + p = z + b p 24n
-// = product + 136n + 8 Dof^2 N bytes; flops: product + 2 Dof^2 N (preconditioner) + 3 x 2n (dots)
-// + 3 x 2n (updates). The solve's start and end (one product and one residual each, per restart)
+// One iteration (n = N Dof unknowns): the product (multiply_cost) + p.q 16n + the fused update
+// (x += a p, r -= a q, z = M r, r.r and r.z in one pass: reads x, p, r, q 32n and the preconditioner
+// blocks 8 Dof^2 N, writes x, r, z 24n) + p = z + b p 24n = product + 96n + 8 Dof^2 N bytes; flops:
+// product + 2 Dof^2 N (preconditioner) + 3 x 2n (dots) + 3 x 2n (updates). The solve's start and end (one product and one residual each, per restart)
 // are not counted: about 2 iterations' worth, a few % of a solve.
 template <int Dof>
 Cost iteration_cost(int n, double stored_blocks) {
   const double unknowns = static_cast<double>(n) * Dof;
   const Cost product = multiply_cost<Dof>(n, stored_blocks);
-  return {unknowns, product.bytes + 136 * unknowns + 8.0 * Dof * Dof * n,
+  return {unknowns, product.bytes + 96 * unknowns + 8.0 * Dof * Dof * n,
           product.flops + 2.0 * Dof * Dof * n + 12 * unknowns};
 }
 

@@ -57,7 +57,7 @@ inline void add_transposed_product(const double* __restrict block, const double*
 }
 
 template <int Dof>
-void product_rows(const froth::block_kernels::SymmetricRows& a, const double* x, double* y, int begin, int end) {
+void product_rows(const SymmetricRows& a, const double* x, double* y, int begin, int end) {
   constexpr int size = Dof * Dof;
   for (int i = begin; i < end; ++i) {
     double sum[Dof] = {};
@@ -74,7 +74,7 @@ void product_rows(const froth::block_kernels::SymmetricRows& a, const double* x,
 }
 
 template <int Dof>
-void product_scatter(const froth::block_kernels::SymmetricRows& a, const double* x, double* y) {
+void product_scatter(const SymmetricRows& a, const double* x, double* y) {
   constexpr int size = Dof * Dof;
   for (int e = 0; e < Dof * a.rows; ++e) y[e] = 0.0;
   for (int i = 0; i < a.rows; ++i) {
@@ -210,3 +210,17 @@ void invert_blocks(const double* blocks, double* inverses, unsigned char* ok, in
     }
   }
 }
+
+// Each build's entry points (declared for the dispatcher in block_kernels.cpp).
+template void product_rows<3>(const SymmetricRows&, const double*, double*, int, int);
+template void product_rows<6>(const SymmetricRows&, const double*, double*, int, int);
+template void product_scatter<3>(const SymmetricRows&, const double*, double*);
+template void product_scatter<6>(const SymmetricRows&, const double*, double*);
+template void diagonal_product<3>(const double*, const double*, double*, int, int);
+template void diagonal_product<6>(const double*, const double*, double*, int, int);
+template void update_rows<3>(const double*, double, const double*, const double*, double*, double*, double*, int, int,
+                             double*);
+template void update_rows<6>(const double*, double, const double*, const double*, double*, double*, double*, int, int,
+                             double*);
+template void invert_blocks<3>(const double*, double*, unsigned char*, int, int);
+template void invert_blocks<6>(const double*, double*, unsigned char*, int, int);

@@ -409,7 +409,7 @@ class DynamicsImpl final : public Dynamics::Impl {
 
   // R_lub + R_iso into matrix_, and each lubricated pair's drive into the load (implicit integrators).
   // On one thread each pair's blocks go straight into place; in parallel they are computed first and
-  // summed in the same pair order, so the bits do not depend on the thread count.
+  // gathered per row in the same order, so the bits do not depend on the thread count.
   void assemble_resistance(Vector& load) {
     const int n = static_cast<int>(state_.positions.size());
     matrix_.set_pattern(n, lubricated_);

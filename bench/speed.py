@@ -6,7 +6,9 @@ model, rigid far field and the yukawa/colloid repulsion (as bench/lammps/crossch
   froth euler, froth midpoint, froth inertial (density 1), LAMMPS lubricateU, LAMMPS lubricate.
 Each runs a fraction of a strain unit (slow codes less); prints time per strain unit, the ratio to
 froth euler, and eta_r with its block standard error (start-up dominated at such short strains: the
-cross-check is the place for the physics comparison).
+cross-check is the place for the physics comparison). --repeats K runs K passes of all codes and
+prints the two target ratios (lubricateU / froth euler, lubricate / froth inertial) of each pass and
+their median: a ratio always compares runs made minutes apart, never across passes.
 Part 2, froth only (euler): N = 1000, 8000, 27000 (and 64000 with --big) for a fixed step count,
 wall time per step, the cost exponent d log t / d log N, and peak memory (/usr/bin/time -v max RSS).
 
@@ -14,7 +16,7 @@ Part 3, froth only: the thread speed-up, wall time per step with 1 and 2 threads
 inertial at N = 8000 unless --threads-counts), same eta_r required (the sums are thread-count
 independent). On a shared machine the 2-thread run competes with whatever else runs: note the load.
 
-Usage: /usr/bin/python3 bench/speed.py [--froth build-bench/froth] [--counts 1000 8000]
+Usage: /usr/bin/python3 bench/speed.py [--froth build-bench/froth] [--counts 1000 8000] [--repeats 3]
                                        [--scaling 1000 8000 27000] [--big] [--skip-compare] [--skip-scaling]
                                        [--threads-counts 8000] [--skip-threads]
 """
@@ -22,6 +24,7 @@ import argparse
 import json
 import math
 import os
+import statistics
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -43,41 +46,71 @@ def shared_configuration(froth, work, count):
     return config, b.make_configuration(froth, PHI, count, 1, config)
 
 
-def compare(froth, counts, work, froth_steps, lammps_u_steps, explicit_steps, froth_min_steps):
+def compare_once(froth, count, work, suffix, froth_steps, lammps_u_steps, explicit_steps, froth_min_steps):
+    """Every code once on the N-particle configuration, one after the other: the ratios of one pass."""
+    config, (positions, box, radius) = shared_configuration(froth, work, count)
+    runs = []
+    for integrator in ("euler", "midpoint", "inertial"):
+        # froth's first step carries one-off costs (first-touch page faults of the matrix, the
+        # solve from zero): enough steps that they do not pass for the per-step cost.
+        steps = steps_for(count, explicit_steps if integrator == "inertial" else froth_steps, froth_min_steps)
+        case = b.froth_case(config, DT, steps * DT, integrator, BLOCKS)
+        r = b.run_froth(froth, case, os.path.join(work, "N%d_froth_%s%s" % (count, integrator, suffix)))
+        r["code"] = "froth " + integrator
+        runs.append(r)
+    for style, base in (("lubricateU", lammps_u_steps), ("lubricate", explicit_steps)):
+        steps = steps_for(count, base, 40)
+        runs.append(b.run_lammps(style, positions, box, radius, DT, steps * DT, BLOCKS,
+                                 os.path.join(work, "N%d_lammps_%s%s" % (count, style, suffix))))
+    return runs
+
+
+# The issue's two targets: (slower code, froth code it is compared with).
+TARGETS = (("LAMMPS lubricateU", "froth euler"), ("LAMMPS lubricate", "froth inertial"))
+
+
+def compare(froth, counts, work, froth_steps, lammps_u_steps, explicit_steps, froth_min_steps, repeats):
     rows = []
-    for count in counts:
-        config, (positions, box, radius) = shared_configuration(froth, work, count)
-        runs = []
-        for integrator in ("euler", "midpoint", "inertial"):
-            # froth's first step carries one-off costs (first-touch page faults of the matrix, the
-            # solve from zero): enough steps that they do not pass for the per-step cost.
-            steps = steps_for(count, explicit_steps if integrator == "inertial" else froth_steps, froth_min_steps)
-            case = b.froth_case(config, DT, steps * DT, integrator, BLOCKS)
-            r = b.run_froth(froth, case, os.path.join(work, "N%d_froth_%s" % (count, integrator)))
-            r["code"] = "froth " + integrator
-            runs.append(r)
-        for style, base in (("lubricateU", lammps_u_steps), ("lubricate", explicit_steps)):
-            steps = steps_for(count, base, 40)
-            runs.append(b.run_lammps(style, positions, box, radius, DT, steps * DT, BLOCKS,
-                                     os.path.join(work, "N%d_lammps_%s" % (count, style))))
-        reference = b.cost_seconds(runs[0]) / runs[0]["steps"]
-        for r in runs:
-            per_step = b.cost_seconds(r) / r["steps"]
-            rows.append({"N": count, "code": r["code"], "steps": r["steps"], "seconds_per_step": per_step,
-                         "seconds_per_strain": per_step / DT, "ratio_to_froth_euler": per_step / reference,
-                         "wall_seconds_per_step": r["wall_seconds"] / r["steps"],
-                         "eta_r": r["eta_r"], "eta_r_stderr": r["eta_r_stderr"]})
+    for repeat in range(1, repeats + 1):
+        for count in counts:
+            suffix = "" if repeat == 1 else "_r%d" % repeat
+            runs = compare_once(froth, count, work, suffix, froth_steps, lammps_u_steps, explicit_steps,
+                                froth_min_steps)
+            reference = b.cost_seconds(runs[0]) / runs[0]["steps"]
+            for r in runs:
+                per_step = b.cost_seconds(r) / r["steps"]
+                rows.append({"N": count, "repeat": repeat, "code": r["code"], "steps": r["steps"],
+                             "seconds_per_step": per_step, "seconds_per_strain": per_step / DT,
+                             "ratio_to_froth_euler": per_step / reference,
+                             "wall_seconds_per_step": r["wall_seconds"] / r["steps"],
+                             "eta_r": r["eta_r"], "eta_r_stderr": r["eta_r_stderr"]})
     print("\nComparison: phi %g, dt %g, one thread each; CPU seconds of the stepping loop (shared machine);"
           " ratio = time per strain / froth euler's" % (PHI, DT))
-    header = "%6s %-18s %6s %12s %12s %8s  %s" % ("N", "code", "steps", "s/step", "s/strain", "ratio",
-                                                 "eta_r +- stderr (start-up)")
+    header = "%6s %3s %-18s %6s %12s %12s %8s  %s" % ("N", "rep", "code", "steps", "s/step", "s/strain", "ratio",
+                                                      "eta_r +- stderr (start-up)")
     print(header)
     print("-" * len(header))
     for r in rows:
-        print("%6d %-18s %6d %12.4g %12.4g %8.2f  %s" % (r["N"], r["code"], r["steps"], r["seconds_per_step"],
-                                                       r["seconds_per_strain"], r["ratio_to_froth_euler"],
-                                                       b.eta_text(r["eta_r"], r["eta_r_stderr"])))
+        print("%6d %3d %-18s %6d %12.4g %12.4g %8.2f  %s" % (r["N"], r["repeat"], r["code"], r["steps"],
+                                                           r["seconds_per_step"], r["seconds_per_strain"],
+                                                           r["ratio_to_froth_euler"],
+                                                           b.eta_text(r["eta_r"], r["eta_r_stderr"])))
+    print_target_ratios(rows, counts, repeats)
     return rows
+
+
+def print_target_ratios(rows, counts, repeats):
+    """Each target ratio per pass (both codes of a ratio ran minutes apart), with the median."""
+    print("\nTarget ratios, one value per pass (time per strain of the slower code / froth's):")
+    for slow, fast in TARGETS:
+        for count in counts:
+            values = []
+            for repeat in range(1, repeats + 1):
+                cost = {r["code"]: r["seconds_per_step"] for r in rows if r["N"] == count and r["repeat"] == repeat}
+                values.append(cost[slow] / cost[fast])
+            print("  %-18s / %-15s N %6d: %s  median %.2f" % (slow, fast, count,
+                                                            " ".join("%.2f" % v for v in values),
+                                                            statistics.median(values)))
 
 
 def scaling(froth, counts, work, steps):
@@ -155,6 +188,9 @@ def main():
     p.add_argument("--lammps-u-steps", type=int, default=60, help="lubricateU steps at N = 1000")
     p.add_argument("--explicit-steps", type=int, default=400, help="inertial/lubricate steps at N = 1000")
     p.add_argument("--scaling-steps", type=int, default=40)
+    p.add_argument("--repeats", type=int, default=1,
+                   help="passes of the comparison; each pass's ratios are measured minutes apart (this VM drifts "
+                        "by +-30 %% between passes)")
     p.add_argument("--skip-compare", action="store_true")
     p.add_argument("--skip-scaling", action="store_true")
     p.add_argument("--threads-counts", type=int, nargs="+", default=[8000])
@@ -165,7 +201,7 @@ def main():
     report = {"args": vars(args)}
     if not args.skip_compare:
         report["comparison"] = compare(froth, args.counts, args.work, args.froth_steps, args.lammps_u_steps,
-                                       args.explicit_steps, args.froth_min_steps)
+                                       args.explicit_steps, args.froth_min_steps, args.repeats)
     if not args.skip_scaling:
         counts = args.scaling + ([64000] if args.big and 64000 not in args.scaling else [])
         report["scaling"] = scaling(froth, counts, args.work, args.scaling_steps)

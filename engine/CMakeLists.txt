@@ -11,5 +11,11 @@ target_compile_definitions(froth_engine PUBLIC ${HDF5_C_DEFINITIONS})
 # square roots vectorise (their arguments are positive; errno is never read).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/dynamics/block_kernels_baseline.cpp
                             PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/dynamics/block_kernels_avx2.cpp
-                            PROPERTIES COMPILE_OPTIONS "-mavx2;-fno-math-errno")
+# Elsewhere than x86-64 the second build is a copy of the baseline that is never chosen.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/dynamics/block_kernels_avx2.cpp
+                              PROPERTIES COMPILE_OPTIONS "-mavx2;-fno-math-errno")
+else()
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/dynamics/block_kernels_avx2.cpp
+                              PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+endif()

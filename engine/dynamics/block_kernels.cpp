@@ -23,23 +23,27 @@ FROTH_DECLARE_KERNELS(avx2)
 
 namespace {
 
-bool cpu_has_avx2() {
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx2");
-}
-
 bool& avx2_selected() {
-  static bool selected = cpu_has_avx2();
+  static bool selected = avx2_available();
   return selected;
 }
 
 }  // namespace
 
+bool avx2_available() {
+#if defined(__x86_64__) && defined(__GNUC__)
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2");
+#else
+  return false;  // the second build is then compiled without -mavx2 (engine/CMakeLists.txt)
+#endif
+}
+
 const char* instruction_set() { return avx2_selected() ? "avx2" : "baseline"; }
 
 bool use_baseline(bool baseline) {
   const bool was = avx2_selected();
-  avx2_selected() = !baseline && cpu_has_avx2();
+  avx2_selected() = !baseline && avx2_available();
   return was;
 }
 

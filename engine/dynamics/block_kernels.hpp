@@ -45,6 +45,8 @@ void cg_update_rows(const double* inverse_blocks, double alpha, const double* p,
 template <int Dof>
 void invert_blocks(const double* blocks, double* inverses, unsigned char* ok, int begin, int end);
 
+// Whether this CPU (and this build) can run the AVX2 kernels.
+bool avx2_available();
 // Which build runs here: "avx2" or "baseline".
 const char* instruction_set();
 // Force the baseline build (tests compare the two); returns whether AVX2 was in use.

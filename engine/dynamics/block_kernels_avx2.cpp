@@ -1,5 +1,7 @@
 // The AVX2 build (compiled with -mavx2, no FMA) of the solver kernels (block_kernels.hpp).
+#if defined(__AVX2__)
 #include <immintrin.h>
+#endif
 
 #include "engine/dynamics/block_kernels.hpp"
 

@@ -114,7 +114,7 @@ TEST(BlockSparseMatrix, ScatterAndBothRowGathersGiveTheSameBits) {
 }
 
 TEST(BlockSparseMatrix, BaselineAndAvx2KernelsGiveTheSameBits) {
-  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "this CPU has no AVX2";
+  if (!block_kernels::avx2_available()) GTEST_SKIP() << "this CPU has no AVX2";
   for (int n : {37, parallel_minimum_particles + 100}) {
     const RandomSystem<6> spheres(n, 23);
     const RandomSystem<3> bubbles(n, 29);
@@ -134,7 +134,7 @@ TEST(BlockSparseMatrix, BaselineAndAvx2KernelsGiveTheSameBits) {
 }
 
 TEST(BlockSparseMatrix, BaselineAndAvx2PreconditionersGiveTheSameSolve) {
-  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "this CPU has no AVX2";
+  if (!block_kernels::avx2_available()) GTEST_SKIP() << "this CPU has no AVX2";
   // A positive definite system: the random system's pattern with diagonally dominant blocks.
   RandomSystem<6> s(300, 31);
   for (int i = 0; i < 300; ++i) s.matrix.diagonal(i) = 40.0 * Eigen::Matrix<double, 6, 6>::Identity();
@@ -180,7 +180,7 @@ void expect_block_inverses_match_eigen() {
     EXPECT_LE((inverses[i] * blocks[i] - Block::Identity()).norm(), 1e-9) << "block " << i;
     EXPECT_EQ(inverses[i], inverses[i].transpose()) << "block " << i;
   }
-  if (!__builtin_cpu_supports("avx2")) return;
+  if (!block_kernels::avx2_available()) return;
   block_kernels::use_baseline(true);
   block_kernels::invert_blocks<Dof>(blocks[0].data(), baseline_inverses[0].data(), baseline_ok.data(), 0, n);
   block_kernels::use_baseline(false);

@@ -311,10 +311,13 @@ class DynamicsImpl final : public Dynamics::Impl {
         far_field_.stresslet * strain_rate_ * static_cast<double>(state_.positions.size()) / box_volume(box);
   }
 
-  PairResistanceBlocks<Dof> resistance_of(const LubricatedPair& pair) const {
+  LubricationCoefficients coefficients_of(const LubricatedPair& pair) const {
     const double gap = floored_gap(pair.distance, radius_, case_.model.h_min, case_.model.gap_floor);
-    return pair_resistance_blocks<Dof>(lubrication_->coefficients(pair.distance, gap), pair.r / pair.distance,
-                                       strain_rate_);
+    return lubrication_->coefficients(pair.distance, gap);
+  }
+
+  PairResistanceBlocks<Dof> resistance_of(const LubricatedPair& pair) const {
+    return pair_resistance_blocks<Dof>(coefficients_of(pair), pair.r / pair.distance, strain_rate_);
   }
 
   // Coincident centres have no line of centres: no pair force is defined.
@@ -437,7 +440,8 @@ class DynamicsImpl final : public Dynamics::Impl {
   }
 
   // The explicit integrator needs only the forces at the current velocities: drive - R X' pair by
-  // pair, without building the matrix. Pairs are evaluated in parallel, summed serially.
+  // pair from the Rayleigh form, without blocks or matrix. Pairs are evaluated in parallel, summed
+  // serially.
   void add_resistance_forces(Vector& force, Measure measure) {
     const Vector& velocity = solution_;  // X' at the step, packed as the solver's unknowns
     const int count = static_cast<int>(lubricated_.size());
@@ -446,14 +450,11 @@ class DynamicsImpl final : public Dynamics::Impl {
 #pragma omp parallel for schedule(static) if (pair_loops_in_parallel())
     for (int k = 0; k < count; ++k) {
       const LubricatedPair& pair = lubricated_[k];
-      const PairResistanceBlocks<Dof> block = resistance_of(pair);
-      const auto velocity_1 = velocity.template segment<Dof>(Dof * pair.i);
-      const auto velocity_2 = velocity.template segment<Dof>(Dof * pair.j);
-      pair_forces_[k].template head<Dof>() =
-          block.drive.template head<Dof>() - block.self_1 * velocity_1 - block.coupling * velocity_2;
-      pair_forces_[k].template tail<Dof>() = block.drive.template tail<Dof>() -
-                                            block.coupling.transpose() * velocity_1 - block.self_2 * velocity_2;
-      squeeze_stiffness_[k] = squeeze_mode_stiffness(block, pair.r / pair.distance);
+      const LubricationCoefficients coefficients = coefficients_of(pair);
+      Eigen::Matrix<double, 2 * Dof, 1> pair_velocity;
+      pair_velocity << velocity.template segment<Dof>(Dof * pair.i), velocity.template segment<Dof>(Dof * pair.j);
+      pair_forces_[k] = pair_force<Dof>(coefficients, pair.r / pair.distance, strain_rate_, pair_velocity);
+      squeeze_stiffness_[k] = squeeze_mode_stiffness(coefficients);
     }
     for (int k = 0; k < count; ++k) {  // serial: a fixed summation order
       const LubricatedPair& pair = lubricated_[k];
@@ -477,13 +478,9 @@ class DynamicsImpl final : public Dynamics::Impl {
 
   // Rayleigh quotient of the pair's resistance for the squeeze mode v = (n, 0, -n, 0) / sqrt 2, a
   // lower bound on the largest eigenvalue of R: with the far-field drag added, k dt > 2 m makes velocity
-  // Verlet's drag step v <- (1 - k dt / m) v grow without bound (docs/stability.md).
-  static double squeeze_mode_stiffness(const PairResistanceBlocks<Dof>& block, const Vec3& n) {
-    const double self = n.dot(block.self_1.template topLeftCorner<3, 3>() * n) +
-                        n.dot(block.self_2.template topLeftCorner<3, 3>() * n);
-    const double cross = n.dot(block.coupling.template topLeftCorner<3, 3>() * n);
-    return 0.5 * self - cross;
-  }
+  // Verlet's drag step v <- (1 - k dt / m) v grow without bound (docs/stability.md). Only the squeeze
+  // term moves along n: v^T R v = a_sq (n.n + n.n)^2 / 2 = 2 a_sq.
+  static double squeeze_mode_stiffness(const LubricationCoefficients& c) { return 2.0 * c.squeeze; }
 
   // Fails when the explicit step is certainly unstable, naming the pair, before the run blows up into
   // a symptom (overlaps, coincident or non-finite positions).

@@ -71,6 +71,41 @@ PairResistance<Dof> pair_resistance(const LubricationCoefficients& c, const Vec3
   return out;
 }
 
+template <int Dof>
+Eigen::Matrix<double, 2 * Dof, 1> pair_force(const LubricationCoefficients& c, const Vec3& n,
+                                             const Mat3& strain_rate, const Eigen::Matrix<double, 2 * Dof, 1>& velocity) {
+  static_assert(Dof == 3 || Dof == 6, "pair_force: Dof is 3 (bubbles) or 6 (spheres)");
+  const double l = c.lever;
+  const Vec3 En = strain_rate * n;
+  const Vec3 relative_velocity = velocity.template segment<3>(0) - velocity.template segment<3>(Dof);
+  // squeeze: q = n.(U1 - U2) - 2 l n.E n; force -c q n on 1, +c q n on 2.
+  const double squeeze = c.squeeze * (n.dot(relative_velocity) - 2.0 * l * n.dot(En));
+  Eigen::Matrix<double, 2 * Dof, 1> force;
+  force.template segment<3>(0) = -squeeze * n;
+  force.template segment<3>(Dof) = squeeze * n;
+  if constexpr (Dof == 6) {
+    const Vec3 W1 = velocity.template segment<3>(3), W2 = velocity.template segment<3>(9);
+    const auto tangential = [&](const Vec3& v) -> Vec3 { return v - n * n.dot(v); };  // P v
+    // slide: q = P (U1 - U2) - l n x (W1 + W2) - 2 l P E n; B^T q = (P q, l n x q, -P q, l n x q).
+    const Vec3 slide =
+        c.slide * (tangential(relative_velocity) - l * n.cross(W1 + W2) - 2.0 * l * tangential(En));
+    const Vec3 slide_torque = l * n.cross(slide);
+    // pump: q = P (W1 - W2), B^T q = (0, P q, 0, -P q); twist: q = n.(W1 - W2), B^T q = (0, q n, 0, -q n).
+    const Vec3 relative_spin = W1 - W2;
+    const Vec3 pump = c.pump * tangential(relative_spin);
+    const Vec3 twist = (c.twist * n.dot(relative_spin)) * n;
+    force.template segment<3>(0) -= slide;  // q is tangential already: P q = q
+    force.template segment<3>(6) += slide;
+    force.template segment<3>(3) = -slide_torque - pump - twist;
+    force.template segment<3>(9) = -slide_torque + pump + twist;
+  }
+  return force;
+}
+
+template Eigen::Matrix<double, 6, 1> pair_force<3>(const LubricationCoefficients&, const Vec3&, const Mat3&,
+                                                   const Eigen::Matrix<double, 6, 1>&);
+template Eigen::Matrix<double, 12, 1> pair_force<6>(const LubricationCoefficients&, const Vec3&, const Mat3&,
+                                                    const Eigen::Matrix<double, 12, 1>&);
 template PairResistanceBlocks<3> pair_resistance_blocks<3>(const LubricationCoefficients&, const Vec3&, const Mat3&);
 template PairResistanceBlocks<6> pair_resistance_blocks<6>(const LubricationCoefficients&, const Vec3&, const Mat3&);
 template PairResistance<3> pair_resistance<3>(const LubricationCoefficients&, const Vec3&, const Mat3&);

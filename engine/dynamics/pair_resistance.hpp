@@ -32,10 +32,22 @@ template <int Dof>
 PairResistance<Dof> pair_resistance(const LubricationCoefficients& c, const Vec3& n,
                                     const Mat3& strain_rate);
 
+// The pair's generalised force drive - R X' at its velocities X' = (X'_1, X'_2), straight from the
+// Rayleigh form f = -sum_k c_k B_k^T (B_k X' + d_k), without the blocks: the explicit integrator needs
+// only this, once per pair per step. Equal to the blocks' drive - matrix * X' up to rounding.
+template <int Dof>
+Eigen::Matrix<double, 2 * Dof, 1> pair_force(const LubricationCoefficients& c, const Vec3& n,
+                                             const Mat3& strain_rate, const Eigen::Matrix<double, 2 * Dof, 1>& velocity);
+
 extern template PairResistanceBlocks<3> pair_resistance_blocks<3>(const LubricationCoefficients&, const Vec3&,
                                                                   const Mat3&);
 extern template PairResistanceBlocks<6> pair_resistance_blocks<6>(const LubricationCoefficients&, const Vec3&,
                                                                   const Mat3&);
+
+extern template Eigen::Matrix<double, 6, 1> pair_force<3>(const LubricationCoefficients&, const Vec3&, const Mat3&,
+                                                          const Eigen::Matrix<double, 6, 1>&);
+extern template Eigen::Matrix<double, 12, 1> pair_force<6>(const LubricationCoefficients&, const Vec3&, const Mat3&,
+                                                           const Eigen::Matrix<double, 12, 1>&);
 
 extern template PairResistance<3> pair_resistance<3>(const LubricationCoefficients&, const Vec3&,
                                                      const Mat3&);

@@ -108,6 +108,33 @@ TEST(PairResistance, ForceIsMinusGradientOfTheRayleighFunction) {
   }
 }
 
+// The explicit integrator's matrix-free force: the same as the blocks' drive - R X', and minus the
+// gradient of the independent Rayleigh function, for every model, gap and lever.
+TEST(PairForce, EqualsTheBlocksForceAndMinusTheRayleighGradient) {
+  std::mt19937 rng(19);
+  for (const auto& model : sphere_models) {
+    for (const double xi : gaps) {
+      const auto c = sphere_coefficients(model, xi);
+      const Vec3 n = random_unit(rng);
+      const Mat3 e = random_strain_rate(rng);
+      const Vec12 x = random_vector<12>(rng);
+      const auto pr = pair_resistance<6>(c, n, e);
+      const Vec12 blocks_force = pr.drive - pr.matrix * x;
+      const Vec12 force = pair_force<6>(c, n, e, x);
+      EXPECT_LT((force - blocks_force).norm(), 1e-12 * blocks_force.norm()) << model << " xi=" << xi;
+      const Vec12 numeric = minus_gradient<12>([&](const Vec12& y) { return rayleigh(c, n, e, y); }, x);
+      EXPECT_LT((force - numeric).norm(), 1e-8 * numeric.norm()) << model << " xi=" << xi;
+    }
+  }
+  const auto bubble = make_lubrication_model(bubble_case("exact", "bubble", a, mu))->coefficients(2.05 * a, 0.05 * a);
+  const Vec3 n = random_unit(rng);
+  const Mat3 e = random_strain_rate(rng);
+  const Vec6 x = random_vector<6>(rng);
+  const auto pr = pair_resistance<3>(bubble, n, e);
+  const Vec6 blocks_force = pr.drive - pr.matrix * x;
+  EXPECT_LT((pair_force<3>(bubble, n, e, x) - blocks_force).norm(), 1e-12 * blocks_force.norm());
+}
+
 TEST(PairResistance, SqueezeOnlyBlockForBubbles) {
   std::mt19937 rng(12);
   for (const std::string squeeze : {"exact", "published"}) {

@@ -83,7 +83,7 @@ TEST(BlockSparseMatrix, ProductMatchesABlockByBlockSumSerialAndParallel) {
 
 #ifdef _OPENMP
 // The three products: one thread scatters over the upper blocks; threads gather from the stored
-// transposes (pattern set with threads) or from the upper blocks of other rows (pattern set with one).
+// row copies (pattern set with threads) or from the upper blocks of other rows (pattern set with one).
 template <int Dof>
 void expect_every_product_gives_the_same_bits() {
   const int threads = omp_get_max_threads();
@@ -92,13 +92,13 @@ void expect_every_product_gives_the_same_bits() {
   const RandomSystem<Dof> mirrored(n, 11);
   omp_set_num_threads(1);
   const RandomSystem<Dof> upper_only(n, 11);
-  Eigen::VectorXd scattered, gathered_from_transposes, gathered_from_upper;
+  Eigen::VectorXd scattered, gathered_from_copies, gathered_from_upper;
   mirrored.matrix.multiply(mirrored.x, scattered);
   omp_set_num_threads(2);
-  mirrored.matrix.multiply(mirrored.x, gathered_from_transposes);
+  mirrored.matrix.multiply(mirrored.x, gathered_from_copies);
   upper_only.matrix.multiply(upper_only.x, gathered_from_upper);
   omp_set_num_threads(threads);
-  EXPECT_TRUE(same_bits(scattered, gathered_from_transposes)) << "Dof " << Dof;
+  EXPECT_TRUE(same_bits(scattered, gathered_from_copies)) << "Dof " << Dof;
   EXPECT_TRUE(same_bits(scattered, gathered_from_upper)) << "Dof " << Dof;
   EXPECT_LE((scattered - mirrored.reference).norm(), 1e-12 * mirrored.reference.norm());
 }

@@ -165,12 +165,13 @@ class DynamicsImpl final : public Dynamics::Impl {
 
   std::vector<Mat3> particle_stress() const override {
     const std::size_t n = state_.positions.size();
-    std::vector<Mat3> sigma(n, far_field_.stresslet * strain_rate_);
-    for (const auto& contribution : pair_virials_) {
-      sigma[contribution.i] += 0.5 * contribution.virial;
-      sigma[contribution.j] += 0.5 * contribution.virial;
+    std::vector<Mat3> sigma(n);
+    const Mat3 stresslet = far_field_.stresslet * strain_rate_;
+    for (std::size_t i = 0; i < n; ++i) {
+      sigma[i] = stresslet;
+      if (i < particle_virial_.size()) sigma[i] += particle_virial_[i];
+      sigma[i] /= sphere_volume(radii_[i]);
     }
-    for (std::size_t i = 0; i < n; ++i) sigma[i] /= sphere_volume(radii_[i]);
     return sigma;
   }
 
@@ -192,11 +193,6 @@ class DynamicsImpl final : public Dynamics::Impl {
   }
 
  private:
-  struct PairVirial {
-    int i, j;
-    Mat3 virial;  // r (x) f_12
-  };
-
   double interaction_range() const {
     double range = lubrication_ ? 2 * radius_ + case_.model.h_cut : 0.0;  // +inf without a cutoff
     for (const auto& law : direct_) range = std::max(range, law->cutoff());
@@ -304,9 +300,9 @@ class DynamicsImpl final : public Dynamics::Impl {
   }
 
   void start_stress(const LeesEdwardsBox& box) {
-    pair_virials_.clear();
+    particle_virial_.assign(state_.positions.size(), Mat3::Zero());
+    direct_virial_.assign(direct_.size(), Mat3::Zero());
     stress_ = StressParts{};
-    for (const auto& law : direct_) stress_.direct[law->name()] = Mat3::Zero();
     stress_.stresslet =
         far_field_.stresslet * strain_rate_ * static_cast<double>(state_.positions.size()) / box_volume(box);
   }
@@ -362,23 +358,30 @@ class DynamicsImpl final : public Dynamics::Impl {
     }
   }
 
+  // All laws' forces on the pair, summed along n before the one load update per pair (the LJ range
+  // gives bubbles about 27 pairs per particle).
   void apply_direct_forces(const PairIndex& p, const Vec3& r, double distance, Vector& load, Measure measure) {
     if (direct_.empty()) return;
     const Vec3 n = r / distance;
+    double magnitude_sum = 0;
     for (std::size_t k = 0; k < direct_.size(); ++k) {
       if (distance >= direct_cutoff_[k]) continue;
-      const auto& law = direct_[k];
-      const double magnitude = law->normal_force(distance);
-      const Vec3 force_on_1 = -magnitude * n;
-      load.template segment<3>(Dof * p.i) += force_on_1;
-      load.template segment<3>(Dof * p.j) -= force_on_1;
-      if (measure == Measure::stress) {
-        const Mat3 virial = r * force_on_1.transpose();
-        stress_.direct[law->name()] += virial;
-        pair_virials_.push_back({p.i, p.j, virial});
-      }
-      if (measure != Measure::nothing && law->at_cap(distance)) ++statistics_.pairs_at_cap;
+      const double magnitude = direct_[k]->normal_force(distance);
+      magnitude_sum += magnitude;
+      if (measure == Measure::stress) direct_virial_[k] += r * (-magnitude * n).transpose();
+      if (measure != Measure::nothing && direct_[k]->at_cap(distance)) ++statistics_.pairs_at_cap;
     }
+    if (magnitude_sum == 0) return;
+    const Vec3 force_on_1 = -magnitude_sum * n;
+    load.template segment<3>(Dof * p.i) += force_on_1;
+    load.template segment<3>(Dof * p.j) -= force_on_1;
+    if (measure == Measure::stress) add_particle_virial(p.i, p.j, r * force_on_1.transpose());
+  }
+
+  // Half of a pair's virial r (x) f_12 to each of its particles (per-particle stress, physics.md 7).
+  void add_particle_virial(int i, int j, const Mat3& virial) {
+    particle_virial_[i] += 0.5 * virial;
+    particle_virial_[j] += 0.5 * virial;
   }
 
   bool pair_loops_in_parallel() const {
@@ -502,7 +505,7 @@ class DynamicsImpl final : public Dynamics::Impl {
   void add_lubrication_virial(const LubricatedPair& pair, const Vec3& force_on_1) {
     const Mat3 virial = pair.r * force_on_1.transpose();
     stress_.lubrication += virial;
-    pair_virials_.push_back({pair.i, pair.j, virial});
+    add_particle_virial(pair.i, pair.j, virial);
   }
 
   // Force on 1 from each lubricated pair at the solved X': f_12 = drive_1 - M11 X1 - M12 X2. The
@@ -521,7 +524,7 @@ class DynamicsImpl final : public Dynamics::Impl {
   void finish_stress(const LeesEdwardsBox& box) {
     const double volume = box_volume(box);
     stress_.lubrication /= volume;
-    for (auto& [name, part] : stress_.direct) part /= volume;
+    for (std::size_t k = 0; k < direct_.size(); ++k) stress_.direct[direct_[k]->name()] = direct_virial_[k] / volume;
   }
 
   void check_overlap_rule(const LeesEdwardsBox& box) const {
@@ -567,7 +570,8 @@ class DynamicsImpl final : public Dynamics::Impl {
   Vector inertial_acceleration_;
   StressParts stress_;
   PairStatistics statistics_;
-  std::vector<PairVirial> pair_virials_;
+  std::vector<Mat3> particle_virial_;  // per particle: half of each of its pairs' virials
+  std::vector<Mat3> direct_virial_;    // per direct law, summed over pairs
 };
 
 template <int Dof>

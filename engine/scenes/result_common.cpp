@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "engine/dynamics/block_kernels.hpp"
 #include "engine/version.hpp"
 
 namespace froth {
@@ -48,6 +49,8 @@ Json base_result(const Case& c) {
   result["scene"] = c.scene;
   result["case_id"] = c.case_id;
   result["engine_version"] = engine_version();
+  // Which build of the solver kernels ran (speed only: both give the same bits).
+  result["kernels"] = block_kernels::instruction_set();
   result["model_version"] = model_version;
   result["case"] = c.resolved;
   result["assumptions"] = assumptions(c);

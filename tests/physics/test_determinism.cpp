@@ -1,6 +1,7 @@
 // The same case and seed give the same eta_r, bit for bit, at the same thread count.
 #include "tests/physics/shear_fixtures.hpp"
 
+#include "engine/dynamics/block_kernels.hpp"
 #include "engine/scenes/scene.hpp"
 
 using namespace froth;
@@ -16,6 +17,8 @@ TEST(Determinism, SameCaseSameSeedSameViscosityBitForBit) {
   const Json first = run_shear_scene(c, context);
   const Json second = run_shear_scene(c, context);
   ASSERT_EQ(first["status"], "ok");
+  // The result names the kernel build that ran (block_kernels.hpp); the bits do not depend on it.
+  EXPECT_EQ(first["kernels"], block_kernels::instruction_set());
   EXPECT_EQ(first["eta_r"].get<double>(), second["eta_r"].get<double>());
   EXPECT_EQ(first["series"], second["series"]);
   // A different seed is a different configuration, hence a different answer.

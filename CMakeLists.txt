@@ -32,6 +32,8 @@ target_compile_options(froth_options INTERFACE -Wall -Wextra)
 target_include_directories(froth_options INTERFACE ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 if(FROTH_OPENMP)
   target_link_libraries(froth_options INTERFACE OpenMP::OpenMP_CXX)
+else()
+  target_compile_options(froth_options INTERFACE -Wno-unknown-pragmas)  # the loops run serially
 endif()
 
 # Version header, regenerated on every build so `froth --version` names the current revision.

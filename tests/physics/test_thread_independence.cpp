@@ -5,7 +5,6 @@
 
 #include <cstring>
 
-#include "engine/config/configuration.hpp"
 #include "engine/core/parallel.hpp"
 
 using namespace froth;
@@ -39,20 +38,6 @@ bool same_bits(const Snapshot& a, const Snapshot& b) {
   return std::memcmp(a.stress.data(), b.stress.data(), sizeof(double) * 9) == 0;
 }
 
-Case large_case(const std::string& kind, const std::string& integrator) {
-  ConfigurationRequest request;
-  request.radius = 0.7;
-  request.phi = 0.3;
-  request.count = parallel_minimum_particles + 200;
-  request.seed = 8;
-  const InitialConfiguration base = build_configuration(request);
-  return load_case({{"scene", "shear"},
-                    {"particles", {{"kind", kind}, {"radius", 0.7}, {"positions", positions_json(base.positions)},
-                                   {"box", base.box_lengths.x()}}},
-                    {"flow", {{"viscosity", 1.3}, {"shear_rate", 0.8}}},
-                    {"run", {{"integrator", integrator}, {"dt", 1e-3}, {"strain", 0.01}}}});
-}
-
 }  // namespace
 
 TEST(ThreadIndependence, OneAndTwoThreadsGiveTheSameBits) {
@@ -61,7 +46,7 @@ TEST(ThreadIndependence, OneAndTwoThreadsGiveTheSameBits) {
 #endif
   for (const auto& [kind, integrator] : {std::pair{"sphere", "euler"}, std::pair{"bubble", "midpoint"},
                                          std::pair{"sphere", "inertial"}}) {
-    const Case c = large_case(kind, integrator);
+    const Case c = built_shear_case(kind, integrator, 0.3, parallel_minimum_particles + 200, 8);
     const Snapshot one = run_steps(c, 1, 4);
     const Snapshot two = run_steps(c, 2, 4);
     EXPECT_TRUE(same_bits(one, two)) << kind << " " << integrator;

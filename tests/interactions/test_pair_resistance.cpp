@@ -100,6 +100,10 @@ TEST(PairResistance, ForceIsMinusGradientOfTheRayleighFunction) {
       const Vec12 numeric = minus_gradient<12>([&](const Vec12& y) { return rayleigh(c, n, e, y); }, x);
       const Vec12 force = pr.drive - pr.matrix * x;
       EXPECT_LT((force - numeric).norm(), 1e-8 * numeric.norm()) << model << " xi=" << xi;
+      // The explicit integrator's matrix-free force is the same force.
+      const Vec12 matrix_free = pair_force<6>(c, n, e, x);
+      EXPECT_LT((matrix_free - force).norm(), 1e-12 * force.norm()) << model << " xi=" << xi;
+      EXPECT_LT((matrix_free - numeric).norm(), 1e-8 * numeric.norm()) << model << " xi=" << xi;
       // The drive alone is the force at X' = 0.
       const Vec12 at_rest = minus_gradient<12>([&](const Vec12& y) { return rayleigh(c, n, e, y); },
                                                Vec12::Zero().eval());
@@ -108,24 +112,10 @@ TEST(PairResistance, ForceIsMinusGradientOfTheRayleighFunction) {
   }
 }
 
-// The explicit integrator's matrix-free force: the same as the blocks' drive - R X', and minus the
-// gradient of the independent Rayleigh function, for every model, gap and lever.
-TEST(PairForce, EqualsTheBlocksForceAndMinusTheRayleighGradient) {
+// The explicit integrator's matrix-free force for a bubble pair (squeeze only): the blocks' drive - R X'.
+// (Spheres: ForceIsMinusGradientOfTheRayleighFunction checks it for every model and gap.)
+TEST(PairForce, EqualsTheBlocksForceForBubbles) {
   std::mt19937 rng(19);
-  for (const auto& model : sphere_models) {
-    for (const double xi : gaps) {
-      const auto c = sphere_coefficients(model, xi);
-      const Vec3 n = random_unit(rng);
-      const Mat3 e = random_strain_rate(rng);
-      const Vec12 x = random_vector<12>(rng);
-      const auto pr = pair_resistance<6>(c, n, e);
-      const Vec12 blocks_force = pr.drive - pr.matrix * x;
-      const Vec12 force = pair_force<6>(c, n, e, x);
-      EXPECT_LT((force - blocks_force).norm(), 1e-12 * blocks_force.norm()) << model << " xi=" << xi;
-      const Vec12 numeric = minus_gradient<12>([&](const Vec12& y) { return rayleigh(c, n, e, y); }, x);
-      EXPECT_LT((force - numeric).norm(), 1e-8 * numeric.norm()) << model << " xi=" << xi;
-    }
-  }
   const auto bubble = make_lubrication_model(bubble_case("exact", "bubble", a, mu))->coefficients(2.05 * a, 0.05 * a);
   const Vec3 n = random_unit(rng);
   const Mat3 e = random_strain_rate(rng);

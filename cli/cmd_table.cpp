@@ -145,20 +145,27 @@ Command add_table_command(CLI::App& parent) {
   auto campaign = std::make_shared<std::string>();
   auto format = std::make_shared<std::string>("md");
   auto tradeoff = std::make_shared<bool>(false);
+  auto weighting = std::make_shared<std::string>();
   Command command;
   command.app = parent.add_subcommand(
       "table",
       "The Figure 10-style table of a campaign: eta_r per x and curve, then the fits c1, c2, residual.\n"
       "With --tradeoff, the fidelity report of a campaign with a \"reference\" block (docs/fidelity.md): per\n"
       "system and knob, each setting's eta_r against the reference (in % and in combined standard errors),\n"
-      "its CPU cost, and the cheapest setting within 2 % or one combined standard error, whichever is larger.");
+      "its CPU cost, and the cheapest setting within 2 % or one combined standard error, whichever is larger.\n"
+      "The fit is the campaign's \"fit\": {\"weighting\"} (default none: ordinary least squares through (0, 1),\n"
+      "as the paper); --weighting overrides it for this table. Points with a failed replica are shown but\n"
+      "left out of the fit.");
   command.app->add_option("campaign", *campaign, "campaign name")->required();
   command.app->add_option("--db", *db_path, "results database")->capture_default_str();
   command.app->add_option("--format", *format, "md | csv | json")
       ->check(CLI::IsMember({"md", "csv", "json"}))
       ->capture_default_str();
+  command.app->add_option("--weighting", *weighting,
+                          "none | stderr: how the fit weighs its points (default: the campaign's fit.weighting)")
+      ->check(CLI::IsMember({"none", "stderr"}));
   command.app->add_flag("--tradeoff", *tradeoff, "the fidelity/cost report (needs the campaign's \"reference\" block)");
-  command.run = [db_path, campaign, format, tradeoff] {
+  command.run = [db_path, campaign, format, tradeoff, weighting] {
     try {
       const db::Database database(*db_path, db::OpenMode::read_only);
       const auto campaign_id = db::find_campaign(database, *campaign);
@@ -173,7 +180,11 @@ Command add_table_command(CLI::App& parent) {
         return exit_invalid_input;
       }
       // From the current results, so a campaign still running shows what it has so far.
-      const auto curves = sweep::build_curves(db::campaign_outcomes(database, *campaign_id), *record->fit_x);
+      const sweep::FitWeighting fit_weighting =
+          weighting->empty() ? sweep::parse_campaign(record->definition).fit_weighting
+                             : *sweep::parse_fit_weighting(*weighting);
+      const auto curves =
+          sweep::build_curves(db::campaign_outcomes(database, *campaign_id), *record->fit_x, fit_weighting);
       if (*format == "json")
         std::cout << sweep::figure_json(*campaign, *record->fit_x, curves).dump(2) << "\n";
       else if (*format == "csv")

@@ -163,6 +163,19 @@ void apply_at_path(Json& target, const std::string& dotted, const Json& value) {
   merge_into(*node, value);
 }
 
+namespace {
+
+FitWeighting parse_fit_weighting_key(const Json& fit) {
+  if (!fit.contains("weighting")) return FitWeighting::none;
+  const Json& name = fit["weighting"];
+  const auto weighting = name.is_string() ? parse_fit_weighting(name.get<std::string>()) : std::nullopt;
+  if (!weighting)
+    throw CampaignError("fit.weighting", "must be \"none\" (ordinary least squares, the paper's) or \"stderr\" (weights 1/stderr^2); got " + name.dump());
+  return *weighting;
+}
+
+}  // namespace
+
 Campaign parse_campaign(const Json& definition) {
   if (!definition.is_object()) throw CampaignError("", "a campaign is a JSON object");
   for (const auto& [key, value] : definition.items())
@@ -200,10 +213,11 @@ Campaign parse_campaign(const Json& definition) {
     const Json& fit = definition["fit"];
     if (!fit.is_object()) throw CampaignError("fit", "must be an object {\"x\": \"dotted.path\"}");
     for (const auto& [key, value] : fit.items())
-      if (key != "x") throw CampaignError("fit." + key, "unknown key (expected x)");
+      if (key != "x" && key != "weighting") throw CampaignError("fit." + key, "unknown key (expected x, weighting)");
     if (!fit.contains("x") || !fit["x"].is_string() || fit["x"].get<std::string>().empty())
       throw CampaignError("fit.x", "required: the dotted path of the abscissa, e.g. \"particles.phi\"");
     campaign.fit_x = fit["x"];
+    campaign.fit_weighting = parse_fit_weighting_key(fit);
   }
   if (definition.contains("reference")) campaign.reference = parse_reference(definition["reference"], campaign.sweeps);
   return campaign;

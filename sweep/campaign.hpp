@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sweep/fit.hpp"
 #include "sweep/resolver.hpp"
 
 namespace froth::sweep {
@@ -43,6 +44,7 @@ struct Campaign {
   std::vector<std::vector<SweepAxis>> sweeps;  // each: a Cartesian product of its axes
   int replicas = 1;
   std::optional<std::string> fit_x;  // dotted path of the fit's abscissa
+  FitWeighting fit_weighting = FitWeighting::none;
   std::optional<ReferenceSpec> reference;
   Json definition;                   // as given
 };

@@ -147,7 +147,8 @@ std::vector<std::pair<std::string, Json>> flatten(const Json& value) {
   return out;
 }
 
-std::vector<db::Curve> build_curves(const std::vector<db::CaseOutcome>& outcomes, const std::string& x_path) {
+std::vector<db::Curve> build_curves(const std::vector<db::CaseOutcome>& outcomes, const std::string& x_path,
+                                    FitWeighting weighting) {
   std::vector<const db::CaseOutcome*> placed;
   std::vector<double> xs;
   std::vector<Leaves> resolved, user;
@@ -194,9 +195,9 @@ std::vector<db::Curve> build_curves(const std::vector<db::CaseOutcome>& outcomes
     for (const auto& [x, members] : by_x) {
       curve.points.push_back(average_replicas(x, members));
       const db::CurvePoint& point = curve.points.back();
-      if (point.eta_r) fit_points.push_back({x, *point.eta_r, point.eta_r_stderr});
+      if (point.eta_r && point.replicas_failed == 0) fit_points.push_back({x, *point.eta_r, point.eta_r_stderr});
     }
-    curve.fit = fit_quadratic_through_one(fit_points);
+    curve.fit = fit_quadratic_through_one(fit_points, weighting);
     curves.push_back(std::move(curve));
   }
   return curves;

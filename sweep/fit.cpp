@@ -4,8 +4,19 @@
 
 namespace froth::sweep {
 
-std::optional<db::QuadraticFit> fit_quadratic_through_one(const std::vector<FitPoint>& points) {
-  bool weighted = !points.empty();
+std::optional<FitWeighting> parse_fit_weighting(std::string_view name) {
+  if (name == "none") return FitWeighting::none;
+  if (name == "stderr") return FitWeighting::by_stderr;
+  return std::nullopt;
+}
+
+std::string fit_weighting_name(FitWeighting weighting) {
+  return weighting == FitWeighting::by_stderr ? "stderr" : "none";
+}
+
+std::optional<db::QuadraticFit> fit_quadratic_through_one(const std::vector<FitPoint>& points,
+                                                           FitWeighting weighting) {
+  bool weighted = weighting == FitWeighting::by_stderr && !points.empty();
   for (const FitPoint& point : points)
     weighted = weighted && point.eta_r_stderr && std::isfinite(*point.eta_r_stderr) && *point.eta_r_stderr > 0;
   // Normal equations of min sum w (u - c1 x - c2 x^2)^2 with u = eta_r - 1.

@@ -168,7 +168,7 @@ TextTable figure_table(const std::vector<db::Curve>& curves, const std::string& 
   fit_row("c2", [](const db::QuadraticFit& fit) { return number("%.4g", fit.c2); });
   fit_row("rms residual", [](const db::QuadraticFit& fit) { return number("%.2g", fit.rms_residual); });
   fit_row("fit", [](const db::QuadraticFit& fit) {
-    return std::string(fit.weighted ? "weighted" : "unweighted") + ", " + std::to_string(fit.points) + " points";
+    return std::string(fit.weighted ? "weighted 1/stderr^2" : "unweighted") + ", " + std::to_string(fit.points) + " points";
   });
   return table;
 }

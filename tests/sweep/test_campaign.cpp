@@ -147,3 +147,20 @@ TEST(Campaign, EngineResolverMapsItsErrorsToo) {
     EXPECT_NE(std::string(error.what()).find("sweeps[0][\"model.lj\"][2].epsilon: "), std::string::npos) << error.what();
   }
 }
+
+TEST(Campaign, FitWeightingDefaultsToThePapersOrdinaryLeastSquares) {
+  EXPECT_EQ(parse_campaign(figure10_like()).fit_weighting, FitWeighting::none);
+  Json definition = figure10_like();
+  definition["fit"]["weighting"] = "stderr";
+  EXPECT_EQ(parse_campaign(definition).fit_weighting, FitWeighting::by_stderr);
+  for (const Json& bad : {Json("ols"), Json(1), Json(nullptr)}) {
+    definition["fit"]["weighting"] = bad;
+    try {
+      parse_campaign(definition);
+      ADD_FAILURE() << "accepted fit.weighting " << bad.dump();
+    } catch (const CampaignError& error) {
+      EXPECT_EQ(error.path(), "fit.weighting");
+      EXPECT_NE(std::string(error.what()).find("\"stderr\""), std::string::npos);
+    }
+  }
+}

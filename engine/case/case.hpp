@@ -67,6 +67,10 @@ struct ModelSpec {
   std::string preset = "corrected";     // corrected | published
   std::string lubrication = "full";     // spheres: full | lammps | published
   std::string bubble_squeeze = "exact"; // bubbles: exact | published
+  // Erratum switches (physics.md 9), set only where they depart from the lubrication model's own form.
+  std::optional<std::string> lever_arm;     // midpoint | contact
+  std::optional<std::string> sphere_slide;  // full | published
+  std::optional<std::string> sphere_pump;   // full | published
   std::string far_field = "bubble";     // rigid | bubble | none
   double h_min = 0.005;
   double h_cut = 0.25;                  // +inf: no outer cutoff (squeeze scene)

@@ -52,6 +52,9 @@ ModelSpec read_model(const Json& j) {
   m.preset = j.at("preset");
   read_if_present(j, "lubrication", m.lubrication);
   read_if_present(j, "bubble_squeeze", m.bubble_squeeze);
+  read_optional(j, "lever_arm", m.lever_arm);
+  read_optional(j, "sphere_slide", m.sphere_slide);
+  read_optional(j, "sphere_pump", m.sphere_pump);
   m.far_field = j.at("far_field");
   m.h_min = j.at("h_min");
   m.h_cut = j.at("h_cut").is_null() ? std::numeric_limits<double>::infinity() : j.at("h_cut").get<double>();

@@ -308,6 +308,29 @@ void check_coefficient_signs(const Section& m, const Context& c, const std::stri
   schema::require_below(h_cut, limit, m.path("h_cut"), why, Json(h_cut));
 }
 
+// The lever arm each lubrication model carries (physics.md 4): midpoint r/2 or the contact point a.
+std::string own_lever_arm(const std::string& lubrication_model) {
+  return lubrication_model == "full" || lubrication_model == "exact" ? "midpoint" : "contact";
+}
+
+// Erratum switches (physics.md 9): one term of a lubrication model in the other preset's form, so each
+// erratum can be repaired (or made) on its own. A switch is resolved only where it departs from the
+// model's own form: the same physics keeps one case_id, as epsilon 0 resolves to null.
+void resolve_erratum_switches(const Section& m, const Context& c, const std::string& lubrication_model, Json& out) {
+  const std::string lever =
+      schema::choice(m.value_or("lever_arm", Json(own_lever_arm(lubrication_model))), m.path("lever_arm"),
+                     {"midpoint", "contact"});
+  if (lever != own_lever_arm(lubrication_model)) out["lever_arm"] = lever;
+  for (const char* term : {"sphere_slide", "sphere_pump"}) {
+    if (!m.has(term)) continue;
+    if (c.bubble()) m.forbid(term, "applies to spheres only (bubbles have no slide or pump term)");
+    if (lubrication_model == "lammps")
+      m.forbid(term, "switches a term between the full and published models; lubrication lammps is stock LAMMPS as it is");
+    const std::string form = schema::choice(m.user(term), m.path(term), {"full", "published"});
+    if (form != lubrication_model) out[term] = form;
+  }
+}
+
 Json resolve_model(const Section& m, const Context& c, const Json& scene_params) {
   const Json& d = c.defaults["model"];
   Json out = {{"preset", c.preset}};
@@ -330,6 +353,7 @@ Json resolve_model(const Section& m, const Context& c, const Json& scene_params)
   if (far_field == "none" && c.scene != "squeeze")
     fail(m.path("far_field"), "none is only allowed in scene squeeze (an isolated particle needs a drag)",
          far_field_value);
+  resolve_erratum_switches(m, c, lubrication_model, out);
   out["far_field"] = far_field;
   out["gap_floor"] = schema::choice(m.value_or("gap_floor", d["gap_floor"]), m.path("gap_floor"), {"always", "overlap"});
 
@@ -469,8 +493,8 @@ Json resolve_case(const Json& user_case) {
                : ParticleKind::sphere;
   c.radius = schema::positive(particles.value_or("radius", Json(0.5)), "particles.radius");
   const Section model(section_value(top, "model"), "model",
-                      {"preset", "lubrication", "bubble_squeeze", "far_field", "h_min", "h_cut", "gap_floor", "lj",
-                       "elastic", "repulsion"});
+                      {"preset", "lubrication", "bubble_squeeze", "lever_arm", "sphere_slide", "sphere_pump", "far_field",
+                       "h_min", "h_cut", "gap_floor", "lj", "elastic", "repulsion"});
   c.preset = schema::choice(model.value_or("preset", Json("corrected")), "model.preset", {"corrected", "published"});
   c.defaults = preset_defaults(c.preset, c.kind, c.radius);
   merge_into(c.defaults, scene_defaults(c.scene, c.kind, c.radius));

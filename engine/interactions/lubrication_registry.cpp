@@ -15,6 +15,7 @@ std::unique_ptr<LubricationModel> make_sphere_lammps(const Case& c);
 std::unique_ptr<LubricationModel> make_sphere_published(const Case& c);
 std::unique_ptr<LubricationModel> make_bubble_exact(const Case& c);
 std::unique_ptr<LubricationModel> make_bubble_published(const Case& c);
+std::unique_ptr<LubricationModel> with_erratum_switches(std::unique_ptr<LubricationModel> model, const Case& c);
 
 namespace {
 
@@ -48,7 +49,7 @@ std::unique_ptr<LubricationModel> make_lubrication_model(const Case& c) {
   const ParticleKind kind = c.particles.kind;
   const std::string& name = kind == ParticleKind::sphere ? c.model.lubrication : c.model.bubble_squeeze;
   for (const auto& entry : lubrication_registry) {
-    if (entry.kind == kind && entry.name == name) return entry.make(c);
+    if (entry.kind == kind && entry.name == name) return with_erratum_switches(entry.make(c), c);
   }
   const std::string path = kind == ParticleKind::sphere ? "model.lubrication" : "model.bubble_squeeze";
   throw CaseError(path, "unknown model '" + name + "' (" + known_names(kind) + ")");

@@ -1,0 +1,65 @@
+// Erratum switches (physics.md 9): a lubrication model with one term in the other preset's form, so the
+// errata ladder can repair the published model one erratum at a time. Sphere `full` and `published`
+// share the squeeze and differ in exactly three places, each a factor on one coefficient or the lever:
+//   slide  published = full x (r/2)^2, r in length units (the angular coefficient applied per velocity);
+//   pump   published = full / 4;
+//   lever  published = a (contact point), full = r/2 (midpoint).
+// Bubble `exact` and `published` differ in the squeeze (a model choice) and the lever.
+#include <memory>
+
+#include "engine/case/case.hpp"
+#include "engine/interactions/lubrication.hpp"
+
+namespace froth {
+namespace {
+
+class ErratumSwitches final : public LubricationModel {
+ public:
+  struct Switches {
+    std::optional<bool> midpoint_lever;   // set: use r/2 (true) or a (false) instead of the model's own
+    double slide_power_of_half_r = 0;     // multiply a_sh by (r/2)^k, k in {-2, 0, 2}
+    double pump_factor = 1;
+  };
+
+  ErratumSwitches(std::unique_ptr<LubricationModel> model, double radius, Switches switches)
+      : model_(std::move(model)), radius_(radius), switches_(switches) {}
+
+  LubricationCoefficients coefficients(double r, double gap) const override {
+    LubricationCoefficients k = model_->coefficients(r, gap);
+    if (switches_.midpoint_lever) k.lever = *switches_.midpoint_lever ? 0.5 * r : radius_;
+    const double half_r_squared = 0.25 * r * r;
+    if (switches_.slide_power_of_half_r > 0) k.slide *= half_r_squared;
+    if (switches_.slide_power_of_half_r < 0) k.slide /= half_r_squared;
+    k.pump *= switches_.pump_factor;
+    return k;
+  }
+  bool couples_rotation() const override { return model_->couples_rotation(); }
+  std::string name() const override { return model_->name(); }
+
+ private:
+  std::unique_ptr<LubricationModel> model_;
+  double radius_;
+  Switches switches_;
+};
+
+// The factor taking a term from the model's own form to the switched one (resolve_case admits only
+// full <-> published and records a switch only where it departs from the model's own form).
+double to_form(const std::optional<std::string>& form, double published_over_full, const std::string& model) {
+  if (!form || *form == model) return 1.0;
+  return *form == "published" ? published_over_full : 1.0 / published_over_full;
+}
+
+}  // namespace
+
+std::unique_ptr<LubricationModel> with_erratum_switches(std::unique_ptr<LubricationModel> model, const Case& c) {
+  const ModelSpec& m = c.model;
+  if (!m.lever_arm && !m.sphere_slide && !m.sphere_pump) return model;
+  ErratumSwitches::Switches switches;
+  if (m.lever_arm) switches.midpoint_lever = *m.lever_arm == "midpoint";
+  if (m.sphere_slide && *m.sphere_slide != m.lubrication)
+    switches.slide_power_of_half_r = *m.sphere_slide == "published" ? 2 : -2;
+  switches.pump_factor = to_form(m.sphere_pump, 0.25, m.lubrication);
+  return std::make_unique<ErratumSwitches>(std::move(model), c.particles.radius, switches);
+}
+
+}  // namespace froth

@@ -180,11 +180,9 @@ Command add_table_command(CLI::App& parent) {
         return exit_invalid_input;
       }
       // From the current results, so a campaign still running shows what it has so far.
-      const sweep::FitWeighting fit_weighting =
-          weighting->empty() ? sweep::parse_campaign(record->definition).fit_weighting
-                             : *sweep::parse_fit_weighting(*weighting);
-      const auto curves =
-          sweep::build_curves(db::campaign_outcomes(database, *campaign_id), *record->fit_x, fit_weighting);
+      sweep::FitSpec fit = sweep::parse_campaign(record->definition).fit;
+      if (!weighting->empty()) fit.weighting = *sweep::parse_fit_weighting(*weighting);
+      const auto curves = sweep::build_curves(db::campaign_outcomes(database, *campaign_id), *record->fit_x, fit);
       if (*format == "json")
         std::cout << sweep::figure_json(*campaign, *record->fit_x, curves).dump(2) << "\n";
       else if (*format == "csv")

@@ -174,6 +174,14 @@ FitWeighting parse_fit_weighting_key(const Json& fit) {
   return *weighting;
 }
 
+FitForm parse_fit_form_key(const Json& fit) {
+  if (!fit.contains("form")) return FitForm::quadratic;
+  const Json& name = fit["form"];
+  if (name == "quadratic") return FitForm::quadratic;
+  if (name == "none") return FitForm::none;
+  throw CampaignError("fit.form", "must be \"quadratic\" (eta_r = 1 + c1 x + c2 x^2, the default) or \"none\" (points only); got " + name.dump());
+}
+
 }  // namespace
 
 Campaign parse_campaign(const Json& definition) {
@@ -213,11 +221,13 @@ Campaign parse_campaign(const Json& definition) {
     const Json& fit = definition["fit"];
     if (!fit.is_object()) throw CampaignError("fit", "must be an object {\"x\": \"dotted.path\"}");
     for (const auto& [key, value] : fit.items())
-      if (key != "x" && key != "weighting") throw CampaignError("fit." + key, "unknown key (expected x, weighting)");
+      if (key != "x" && key != "weighting" && key != "form")
+        throw CampaignError("fit." + key, "unknown key (expected x, weighting, form)");
     if (!fit.contains("x") || !fit["x"].is_string() || fit["x"].get<std::string>().empty())
       throw CampaignError("fit.x", "required: the dotted path of the abscissa, e.g. \"particles.phi\"");
     campaign.fit_x = fit["x"];
-    campaign.fit_weighting = parse_fit_weighting_key(fit);
+    campaign.fit.weighting = parse_fit_weighting_key(fit);
+    campaign.fit.form = parse_fit_form_key(fit);
   }
   if (definition.contains("reference")) campaign.reference = parse_reference(definition["reference"], campaign.sweeps);
   return campaign;

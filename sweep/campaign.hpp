@@ -44,7 +44,7 @@ struct Campaign {
   std::vector<std::vector<SweepAxis>> sweeps;  // each: a Cartesian product of its axes
   int replicas = 1;
   std::optional<std::string> fit_x;  // dotted path of the fit's abscissa
-  FitWeighting fit_weighting = FitWeighting::none;
+  FitSpec fit;                       // fit.form and fit.weighting
   std::optional<ReferenceSpec> reference;
   Json definition;                   // as given
 };

@@ -148,7 +148,7 @@ std::vector<std::pair<std::string, Json>> flatten(const Json& value) {
 }
 
 std::vector<db::Curve> build_curves(const std::vector<db::CaseOutcome>& outcomes, const std::string& x_path,
-                                    FitWeighting weighting) {
+                                    const FitSpec& fit) {
   std::vector<const db::CaseOutcome*> placed;
   std::vector<double> xs;
   std::vector<Leaves> resolved, user;
@@ -197,7 +197,7 @@ std::vector<db::Curve> build_curves(const std::vector<db::CaseOutcome>& outcomes
       const db::CurvePoint& point = curve.points.back();
       if (point.eta_r && point.replicas_failed == 0) fit_points.push_back({x, *point.eta_r, point.eta_r_stderr});
     }
-    curve.fit = fit_quadratic_through_one(fit_points, weighting);
+    if (fit.form == FitForm::quadratic) curve.fit = fit_quadratic_through_one(fit_points, fit.weighting);
     curves.push_back(std::move(curve));
   }
   return curves;

@@ -14,7 +14,7 @@ namespace froth::sweep {
 // A point with a failed replica is shown but left out of its curve's fit: its finished replicas alone
 // would be a biased sample (the seeds that happened not to fail).
 std::vector<db::Curve> build_curves(const std::vector<db::CaseOutcome>& outcomes, const std::string& x_path,
-                                    FitWeighting weighting);
+                                    const FitSpec& fit);
 
 // Dotted leaf path -> value (arrays and null are leaves).
 std::vector<std::pair<std::string, Json>> flatten(const Json& value);

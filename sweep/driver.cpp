@@ -318,7 +318,7 @@ class SweepRun {
   void store_curves() {
     if (!campaign_.fit_x) return;
     db::store_curves(database_, campaign_id_, build_curves(db::campaign_outcomes(database_, campaign_id_),
-                                                           *campaign_.fit_x, campaign_.fit_weighting));
+                                                           *campaign_.fit_x, campaign_.fit));
   }
 
   const SweepOptions& options_;

@@ -19,6 +19,15 @@ struct FitPoint {
 // weighs by 1/stderr^2, which lets the small error bars at low x decide a diverging curve.
 enum class FitWeighting { none, by_stderr };
 
+// What a curve is fitted with: the quadratic through (0, 1) of physics.md 7, or nothing (an abscissa
+// such as the elastic modulus E, swept over decades, has no quadratic law to fit).
+enum class FitForm { quadratic, none };
+
+struct FitSpec {
+  FitForm form = FitForm::quadratic;
+  FitWeighting weighting = FitWeighting::none;
+};
+
 // "none" | "stderr"; nullopt for anything else.
 std::optional<FitWeighting> parse_fit_weighting(std::string_view name);
 std::string fit_weighting_name(FitWeighting weighting);

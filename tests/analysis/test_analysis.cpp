@@ -225,6 +225,8 @@ TEST(Figure10Script, DrawsAPngFromADatabase) {
     for (int c = 0; c < 2; ++c) {
       curves[c].index = c;
       curves[c].label = c == 0 ? "bubble" : "sphere";
+      curves[c].group_keys = {{"particles.kind", curves[c].label}, {"model.preset", "corrected"}};
+      if (c == 0) curves[c].group_keys.update({{"model.lj.epsilon", 0.008}, {"model.lj.sigma", 0.9}});
       for (double x : {0.1, 0.2, 0.3}) {
         db::CurvePoint point;
         point.x = x;
@@ -244,7 +246,8 @@ TEST(Figure10Script, DrawsAPngFromADatabase) {
                 output),
             0)
       << output;
-  EXPECT_NE(output.find("2 curves from stored curves"), std::string::npos) << output;
+  // The paper's two panels: a, the bubbles per LJ pair; b, the chosen bubble pair against the spheres.
+  EXPECT_NE(output.find("2 curves from stored curves in 1 x 2 panels"), std::string::npos) << output;
   ASSERT_TRUE(fs::exists(out));
   EXPECT_GT(fs::file_size(out), 1000u);
   EXPECT_NE(run("/usr/bin/python3 " + std::string(FROTH_SOURCE_DIR) + "/analysis/figure10.py --db " + db_path +

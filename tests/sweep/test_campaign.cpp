@@ -149,10 +149,10 @@ TEST(Campaign, EngineResolverMapsItsErrorsToo) {
 }
 
 TEST(Campaign, FitWeightingDefaultsToThePapersOrdinaryLeastSquares) {
-  EXPECT_EQ(parse_campaign(figure10_like()).fit_weighting, FitWeighting::none);
+  EXPECT_EQ(parse_campaign(figure10_like()).fit.weighting, FitWeighting::none);
   Json definition = figure10_like();
   definition["fit"]["weighting"] = "stderr";
-  EXPECT_EQ(parse_campaign(definition).fit_weighting, FitWeighting::by_stderr);
+  EXPECT_EQ(parse_campaign(definition).fit.weighting, FitWeighting::by_stderr);
   for (const Json& bad : {Json("ols"), Json(1), Json(nullptr)}) {
     definition["fit"]["weighting"] = bad;
     try {
@@ -162,5 +162,19 @@ TEST(Campaign, FitWeightingDefaultsToThePapersOrdinaryLeastSquares) {
       EXPECT_EQ(error.path(), "fit.weighting");
       EXPECT_NE(std::string(error.what()).find("\"stderr\""), std::string::npos);
     }
+  }
+}
+
+TEST(Campaign, FitFormNoneLeavesPointsUnfitted) {
+  Json definition = figure10_like();
+  EXPECT_EQ(parse_campaign(definition).fit.form, FitForm::quadratic);
+  definition["fit"]["form"] = "none";
+  EXPECT_EQ(parse_campaign(definition).fit.form, FitForm::none);
+  definition["fit"]["form"] = "log";
+  try {
+    parse_campaign(definition);
+    ADD_FAILURE() << "accepted fit.form log";
+  } catch (const CampaignError& error) {
+    EXPECT_EQ(error.path(), "fit.form");
   }
 }

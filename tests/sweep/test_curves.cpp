@@ -39,7 +39,7 @@ TEST(Curves, GroupedByTheKeysThatDifferLabelledShortly) {
     outcomes.push_back(outcome("bubble", phi, 0.008, 1, CaseStatus::done, 1 + 3 * phi));
     outcomes.push_back(outcome("sphere", phi, std::nullopt, 1, CaseStatus::done, 1 + 4 * phi));
   }
-  const auto curves = build_curves(outcomes, "particles.phi", FitWeighting::by_stderr);
+  const auto curves = build_curves(outcomes, "particles.phi", {FitForm::quadratic, FitWeighting::by_stderr});
   ASSERT_EQ(curves.size(), 3u);  // the derived count does not split curves
   EXPECT_EQ(curves[0].label, "bubble epsilon=0.001");
   EXPECT_EQ(curves[1].label, "bubble epsilon=0.008");
@@ -59,7 +59,7 @@ TEST(Curves, ReplicasAreAveragedWithTheirStandardError) {
       outcome("sphere", 0.1, std::nullopt, 2, CaseStatus::done, 1.4),
       outcome("sphere", 0.2, std::nullopt, 1, CaseStatus::done, 1.5, std::nullopt),
       outcome("sphere", 0.2, std::nullopt, 2, CaseStatus::failed, std::nullopt)};
-  const auto curves = build_curves(outcomes, "particles.phi", FitWeighting::by_stderr);
+  const auto curves = build_curves(outcomes, "particles.phi", {FitForm::quadratic, FitWeighting::by_stderr});
   ASSERT_EQ(curves.size(), 1u);
   EXPECT_EQ(curves[0].label, "all");
   const auto& point = curves[0].points[0];
@@ -82,7 +82,7 @@ TEST(Curves, PointsWithAFailedReplicaStayOutOfTheFit) {
   }
   outcomes.push_back(outcome("sphere", 0.4, std::nullopt, 1, CaseStatus::done, 9.0));  // off the line
   outcomes.push_back(outcome("sphere", 0.4, std::nullopt, 2, CaseStatus::failed, std::nullopt));
-  const auto curves = build_curves(outcomes, "particles.phi", FitWeighting::none);
+  const auto curves = build_curves(outcomes, "particles.phi", {FitForm::quadratic, FitWeighting::none});
   ASSERT_EQ(curves.size(), 1u);
   ASSERT_EQ(curves[0].points.size(), 4u);
   EXPECT_NEAR(*curves[0].points[3].eta_r, 9.0, 1e-12);  // shown
@@ -99,7 +99,7 @@ TEST(Curves, TableShowsFailedAndMissingNeverAsNumbers) {
       outcome("bubble", 0.2, 0.001, 1, CaseStatus::failed, std::nullopt),
       outcome("bubble", 0.3, 0.001, 1, CaseStatus::queued, std::nullopt),
       outcome("sphere", 0.1, std::nullopt, 1, CaseStatus::done, 1.3)};
-  const auto table = figure_table(build_curves(outcomes, "particles.phi", FitWeighting::none), "particles.phi");
+  const auto table = figure_table(build_curves(outcomes, "particles.phi", {FitForm::quadratic, FitWeighting::none}), "particles.phi");
   ASSERT_EQ(table.header, (std::vector<std::string>{"phi", "bubble", "sphere"}));
   ASSERT_EQ(table.rows.size(), 3u + 4u);
   EXPECT_EQ(table.rows[0], (std::vector<std::string>{"0.1", "1.2500 ± 0.01", "1.3000 ± 0.01"}));
@@ -107,4 +107,13 @@ TEST(Curves, TableShowsFailedAndMissingNeverAsNumbers) {
   EXPECT_EQ(table.rows[2], (std::vector<std::string>{"0.3", "pending", "—"}));
   EXPECT_EQ(table.rows[3], (std::vector<std::string>{"c1", "—", "—"}));  // one point: no fit
   EXPECT_EQ(table.rows[6][0], "fit");
+}
+
+TEST(Curves, FormNoneTabulatesPointsWithoutAFit) {
+  std::vector<CaseOutcome> outcomes;
+  for (const double phi : {0.1, 0.2, 0.3}) outcomes.push_back(outcome("sphere", phi, std::nullopt, 1, CaseStatus::done, 1 + 4 * phi));
+  const auto curves = build_curves(outcomes, "particles.phi", {FitForm::none, FitWeighting::none});
+  ASSERT_EQ(curves.size(), 1u);
+  EXPECT_EQ(curves[0].points.size(), 3u);
+  EXPECT_FALSE(curves[0].fit.has_value());
 }

@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libsqlite3-dev sqlite3 nlohmann-json3-dev libhdf5-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
   python3 python3-h5py python3-numpy python3-matplotlib
+  lammps  # tests/lammps: the stock LAMMPS cross-check runs inside the suite
 )
 
 missing=()

@@ -1,6 +1,9 @@
 # One GoogleTest executable per folder of tests/ (test_<folder>), so each part builds on its own.
 find_package(GTest REQUIRED)
 include(GoogleTest)
+# Stock LAMMPS (Debian `lammps`, scripts/setup.sh) is the independent reference of tests/lammps. Not
+# found: the path reads ...-NOTFOUND and those tests fail saying so (no silent skip).
+find_program(FROTH_LAMMPS_EXECUTABLE NAMES lmp lmp_serial lmp_stable DOC "stock LAMMPS binary for tests/lammps")
 file(GLOB test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${test_dirs})
   if(IS_DIRECTORY ${dir})
@@ -10,7 +13,8 @@ foreach(dir ${test_dirs})
       add_executable(test_${name} ${sources})
       target_link_libraries(test_${name} PRIVATE froth_engine froth_db froth_sweep GTest::gtest_main)
       target_compile_definitions(test_${name} PRIVATE
-        FROTH_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FROTH_BINARY="$<TARGET_FILE:froth>")
+        FROTH_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FROTH_BINARY="$<TARGET_FILE:froth>"
+        FROTH_LAMMPS="${FROTH_LAMMPS_EXECUTABLE}")
       add_dependencies(test_${name} froth)
       # Sleeping OpenMP waits: busy-waiting threads collapse when tests share the 2 CI cores.
       gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT OMP_WAIT_POLICY=passive)

@@ -68,13 +68,21 @@ class Dynamics {
   const std::vector<SolveReport>& step_solves() const;
 
   const Positions& positions() const;
-  const Positions& velocities() const;  // disturbance velocities U' (at the step start)
+  // Disturbance velocities U': `euler`, `midpoint` the X' solved at the last step's start; `inertial`
+  // the Verlet velocities at the end of the last step.
+  const Positions& velocities() const;
   const Positions& spins() const;       // disturbance spins W' (spheres)
   const std::vector<double>& radii() const;
   const LeesEdwardsBox& box() const;
   std::int64_t step_count() const;
   double time() const;
-  // Stress at the start of the last step measured with measure_stress (physics.md 7).
+  // Stress of the last step measured with measure_stress (physics.md 7). `euler` and `midpoint`
+  // measure it at the step's start: positions x_n and the X' solved there. `inertial` measures it at
+  // the step's end, during velocity Verlet's force evaluation: positions x_(n+1) with the half-kicked
+  // velocities v_(n+1/2) (and the box at t_(n+1)). The shear scene records every sample (and frame)
+  // at the strain of the step's start, so an inertial series and its frames are shifted by one step
+  // dt (an O(dt) offset; the steady mean is unaffected beyond one sample at each end). Kept so: moving
+  // it changes inertial results (a model_version bump); see docs/stability.md.
   const StressParts& stress() const;
   const PairStatistics& pair_statistics() const;
   const std::vector<Eigen::Vector3i>& images() const;

@@ -1,7 +1,8 @@
 #pragma once
 // Small versions of campaigns/extremes.json run in-process through the shear scene, and the two
-// verdicts issue 7 allows: a finite, physically bounded eta_r, or `status: failed` with a reason that
-// names where it failed (particles, step or strain). Radius and viscosity differ from 1/2 and 1 so a
+// verdicts: a finite, physically bounded eta_r, or `status: failed` with a reason that names where it
+// failed (particles, step or strain). Each test states which one the physics gives, and checks the
+// outcome against a value or a comparison derived from the model (issue 15). Radius and viscosity differ from 1/2 and 1 so a
 // unit slip changes the verdicts.
 #include <gtest/gtest.h>
 
@@ -113,15 +114,6 @@ inline ::testing::AssertionResult failed_precisely(const Json& result) {
   const std::string reason = result["reason"].is_string() ? result["reason"].get<std::string>() : "";
   if (!is_precise_reason(reason)) return ::testing::AssertionFailure() << "vague reason: '" << reason << "'";
   return ::testing::AssertionSuccess() << reason;
-}
-
-// Either verdict, for combinations whose outcome the physics does not fix in advance. Which one it
-// was is recorded as a test property (`--gtest_output=json` lists them) for docs/stability.md.
-inline ::testing::AssertionResult sensible_or_precise(const Json& result, Range range, const std::string& label) {
-  const bool failed = result.value("status", "") == "failed";
-  ::testing::Test::RecordProperty(label, failed ? "failed: " + result["reason"].get<std::string>()
-                                                : "eta_r " + result["eta_r"].dump());
-  return failed ? failed_precisely(result) : ran_to_sensible_viscosity(result, range);
 }
 
 // Mass and the squeeze coefficient at the gap floor for the inertial stability estimate (physics.md 3):

@@ -3,6 +3,8 @@
 // strain. Where the physics fixes the outcome (inertial stability, coincident input) it is asserted.
 #include "tests/extremes/extremes_fixtures.hpp"
 
+#include <map>
+
 using namespace froth;
 using namespace froth::extremes;
 
@@ -46,6 +48,19 @@ double inertial_dt_limit(double density, double h_min_over_a = 0.01) {
   return particle_mass(density) / sphere_squeeze_at(h_min_over_a);
 }
 
+// The same small case at its defaults (phi 0.45): what each extreme below is compared with. Run
+// once per kind.
+const Json& default_result(const std::string& kind) {
+  static std::map<std::string, Json> cache;
+  auto it = cache.find(kind);
+  if (it == cache.end()) it = cache.emplace(kind, run_case(small_case(kind, 0.45, count))).first;
+  return it->second;
+}
+
+double part(const Json& result, const std::string& name) { return result["eta_r_parts"][name].get<double>(); }
+double direct_parts(const Json& result) { return part(result, "lj") + part(result, "elastic") + part(result, "repulsion"); }
+int overlapping_pairs(const Json& result) { return result["overlaps"]["max_overlapping_pairs"].get<int>(); }
+
 }  // namespace
 
 TEST(ExtremeCases, DenseSuspensionsAtPhiHalfAndPointFiftyFiveRun) {
@@ -56,18 +71,34 @@ TEST(ExtremeCases, DenseSuspensionsAtPhiHalfAndPointFiftyFiveRun) {
     }
 }
 
+// h_min 1e-4 a raises the coefficient only of pairs closer than the default floor 0.01 a, so it
+// can only add dissipation (the lubrication part grows) and bounds how much:
+// - bubbles interpenetrate, and every overlapping pair sits at the floor: a_sq = pi mu a (L + c0)
+//   grows from ln(100) + c0 to at most ln(10^4) + c0, a factor (9.21 + 0.54) / (4.61 + 0.54) = 1.89;
+// - spheres: a_sq ~ 6 pi mu a^2 / (4 h) closes every approach below 0.01 a a hundred times more
+//   slowly; over strain 0.2 no pair reaches contact (the default floor lets 11 pairs overlap).
+// The inertial integrator fails at its stability limit m / a_sq(1e-4 a), far below dt.
 TEST(ExtremeCases, GapFloorDownToOneTenThousandthOfTheRadius) {
+  const double c0 = 2 * (euler_gamma + std::log(2.0)) - 2;
+  const double bubble_bound = (std::log(1e4) + c0) / (std::log(100.0) + c0);
   for (const char* kind : kinds) {
     const Json result = run_case(small_case(kind, 0.45, count, {{"model", {{"h_min", 1e-4 * radius}}}}));
-    EXPECT_TRUE(sensible_or_precise(result, suspension_range(kind, 0.45), std::string(kind) + " h_min 1e-4 a")) << kind;
+    ASSERT_TRUE(ran_to_sensible_viscosity(result, suspension_range(kind, 0.45))) << kind;
+    const double ratio = part(result, "lubrication") / part(default_result(kind), "lubrication");
+    EXPECT_GT(ratio, 1.0) << kind;
+    if (std::string(kind) == "bubble") {
+      EXPECT_LE(ratio, bubble_bound);
+    } else {
+      EXPECT_GT(overlapping_pairs(default_result(kind)), 0);
+      EXPECT_EQ(overlapping_pairs(result), 0);
+    }
   }
-  // a_sq grows as 1 / h_min: the inertial limit drops to m / a_sq(1e-4 a), far below dt = 0.001.
   ASSERT_LT(inertial_dt_limit(1, 1e-4), 0.1 * 0.001);
   const Json inertial = run_case(
       small_case("sphere", 0.45, count, {{"model", {{"h_min", 1e-4 * radius}}}, {"run", {{"integrator", "inertial"}}}}));
   EXPECT_TRUE(failed_precisely(inertial));
+  EXPECT_TRUE(std::regex_match(inertial["reason"].get<std::string>(), unstable_step_reason)) << inertial["reason"];
 }
-
 TEST(ExtremeCases, InertialessIntegratorsRunAtTwiceThePapersTimeStep) {
   for (const char* kind : kinds)
     for (const char* integrator : {"euler", "midpoint"}) {
@@ -101,38 +132,87 @@ TEST(ExtremeCases, InertialBubblesRunAtFourTimesThePapersTimeStep) {
   EXPECT_TRUE(ran_to_sensible_viscosity(result, suspension_range("bubble", 0.45)));
 }
 
+// E 0 resolves to no elastic force: its part is 0 and eta_r moves from the default (E 100) by about
+// that part (removing a force whose own stress part is P moves eta_r by -P plus the structure's
+// response, small at a force/viscous ratio of 0.48 / 13.6). E 10^4 caps the film force at 48, over
+// 3x the viscous scale 6 pi mu a^2 gdot = 13.6: the film holds (overlaps shallower than at E 100)
+// and the elastic part is at least 10x the default's (100x the force on fewer deflected pairs).
+// Inertialess steps stay stable: the film stiffness over the floored squeeze, ~20 per unit time,
+// times dt is 0.02.
 TEST(ExtremeCases, ElasticModulusZeroAndTenThousand) {
-  for (double E : {0.0, 1e4}) {
-    const Json result = run_case(small_case("bubble", 0.45, count, {{"model", {{"elastic", {{"E", E}}}}}}));
-    EXPECT_TRUE(sensible_or_precise(result, suspension_range("bubble", 0.45), "E " + std::to_string(E))) << "E " << E;
-  }
+  const Json& base = default_result("bubble");
+  const Json off = run_case(small_case("bubble", 0.45, count, {{"model", {{"elastic", {{"E", 0.0}}}}}}));
+  ASSERT_TRUE(ran_to_sensible_viscosity(off, suspension_range("bubble", 0.45)));
+  EXPECT_EQ(part(off, "elastic"), 0.0);
+  EXPECT_GT(part(base, "elastic"), 0.0);
+  EXPECT_LE(std::abs(off["eta_r"].get<double>() - base["eta_r"].get<double>()), 2 * part(base, "elastic"));
+  const Json stiff = run_case(small_case("bubble", 0.45, count, {{"model", {{"elastic", {{"E", 1e4}}}}}}));
+  ASSERT_TRUE(ran_to_sensible_viscosity(stiff, suspension_range("bubble", 0.45)));
+  EXPECT_GT(part(stiff, "elastic"), 10 * part(base, "elastic"));
+  EXPECT_GT(stiff["min_gap"].get<double>(), base["min_gap"].get<double>());
 }
-
+// epsilon 0 resolves to no LJ: its part is 0. epsilon 0.1 is 12.5x the default 0.008; at gdot 1
+// its peak force (12 eps / sigma = 1.1) is still below a tenth of the viscous scale, so the structure
+// barely changes and the LJ part scales with epsilon: between 6x and 25x the default's.
 TEST(ExtremeCases, LennardJonesDepthZeroAndPointOne) {
-  for (double epsilon : {0.0, 0.1}) {
-    const Json result = run_case(small_case("bubble", 0.45, count, {{"model", {{"lj", {{"epsilon", epsilon}}}}}}));
-    EXPECT_TRUE(sensible_or_precise(result, suspension_range("bubble", 0.45), "epsilon " + std::to_string(epsilon))) << "epsilon " << epsilon;
-  }
+  const Json& base = default_result("bubble");
+  const Json off = run_case(small_case("bubble", 0.45, count, {{"model", {{"lj", {{"epsilon", 0.0}}}}}}));
+  ASSERT_TRUE(ran_to_sensible_viscosity(off, suspension_range("bubble", 0.45)));
+  EXPECT_EQ(part(off, "lj"), 0.0);
+  const Json deep = run_case(small_case("bubble", 0.45, count, {{"model", {{"lj", {{"epsilon", 0.1}}}}}}));
+  ASSERT_TRUE(ran_to_sensible_viscosity(deep, suspension_range("bubble", 0.45)));
+  ASSERT_GT(part(base, "lj"), 0.0);
+  const double ratio = part(deep, "lj") / part(base, "lj");
+  EXPECT_GE(ratio, 6.0);
+  EXPECT_LE(ratio, 25.0);
 }
-
+// sigma 0.2 d cut at 0.5 d: no pair ever comes that close (the overlap rule stops bubbles at 0.5 d),
+// so the LJ never acts and the run is exactly the epsilon-0 run. sigma 1 d: the LJ repels below
+// 1.14 d, on every close pair; with epsilon 0.008 its force stays far below the viscous scale, so it
+// adds a small part of either sign at most a few times the default LJ part's size (sigma 0.9 d).
 TEST(ExtremeCases, LennardJonesRangeFromPointTwoToOneDiameter) {
-  // sigma 0.2 d lets bubbles interpenetrate (its repulsion starts inside 0.23 d): cut short at 0.5 d.
-  for (const Json& lj : {Json{{"sigma", 0.2 * diameter}, {"cutoff", 0.5 * diameter}}, Json{{"sigma", 1.0 * diameter}}}) {
-    const Json result = run_case(small_case("bubble", 0.45, count, {{"model", {{"lj", lj}}}}));
-    EXPECT_TRUE(sensible_or_precise(result, suspension_range("bubble", 0.45), "lj " + lj.dump())) << lj.dump();
+  const Json off = run_case(small_case("bubble", 0.45, count, {{"model", {{"lj", {{"epsilon", 0.0}}}}}}));
+  const Json short_range = run_case(
+      small_case("bubble", 0.45, count, {{"model", {{"lj", {{"sigma", 0.2 * diameter}, {"cutoff", 0.5 * diameter}}}}}}));
+  ASSERT_TRUE(ran_to_sensible_viscosity(short_range, suspension_range("bubble", 0.45)));
+  EXPECT_EQ(part(short_range, "lj"), 0.0);
+  EXPECT_EQ(short_range["eta_r"].get<double>(), off["eta_r"].get<double>());
+  const Json wide = run_case(small_case("bubble", 0.45, count, {{"model", {{"lj", {{"sigma", 1.0 * diameter}}}}}}));
+  ASSERT_TRUE(ran_to_sensible_viscosity(wide, suspension_range("bubble", 0.45)));
+  EXPECT_NE(part(wide, "lj"), 0.0);
+  EXPECT_LE(std::abs(part(wide, "lj")), 5 * std::abs(part(default_result("bubble"), "lj")));
+}
+// Stokes flow is linear: without direct forces eta_r at fixed strain per step does not depend on
+// gdot. Direct forces are absolute, so their strength relative to the viscous scale goes as
+// 1 / gdot, and at a fixed structure their stress part over mu gdot as 1 / gdot too:
+// - gdot 10: the direct parts shrink to about a tenth (0.05-0.2 allows the structure's change) and
+//   the hydrodynamic rest (lubrication) is that of gdot 1 within the structure's change (5 %
+//   bubbles, 20 % spheres, whose repulsion holds fewer pairs apart);
+// - gdot 0.01: the direct forces win: the bubbles' film and LJ, the spheres' repulsion, hold the
+//   particles apart (fewer overlaps than at gdot 1; none for spheres) and their parts grow over
+//   10x (bubbles) and 2x (spheres, already the largest direct part at gdot 1).
+TEST(ExtremeCases, ShearRatesFromOneHundredthToTen) {
+  for (const char* kind : kinds) {
+    const Json& base = default_result(kind);
+    const auto at = [&](double rate) {
+      return run_case(small_case(kind, 0.45, count, {{"flow", {{"shear_rate", rate}}}, {"run", {{"dt", 0.001 / rate}}}}));
+    };
+    const Json fast = at(10.0), slow = at(0.01);
+    ASSERT_TRUE(ran_to_sensible_viscosity(fast, suspension_range(kind, 0.45))) << kind;
+    ASSERT_TRUE(ran_to_sensible_viscosity(slow, suspension_range(kind, 0.45))) << kind;
+    const double fast_ratio = direct_parts(fast) / direct_parts(base);
+    EXPECT_GE(fast_ratio, 0.05) << kind;
+    EXPECT_LE(fast_ratio, 0.2) << kind;
+    const bool bubble = std::string(kind) == "bubble";
+    EXPECT_NEAR(part(fast, "lubrication"), part(base, "lubrication"), (bubble ? 0.05 : 0.2) * part(base, "lubrication"))
+        << kind;
+    EXPECT_GT(direct_parts(slow), (bubble ? 10 : 2) * direct_parts(base)) << kind;
+    EXPECT_LT(overlapping_pairs(slow), overlapping_pairs(base)) << kind;
+    if (!bubble) {
+      EXPECT_EQ(overlapping_pairs(slow), 0);
+    }
   }
 }
-
-TEST(ExtremeCases, ShearRatesFromOneHundredthToTen) {
-  // The strain per step gdot dt stays 0.001, as in the campaign.
-  for (const char* kind : kinds)
-    for (double rate : {0.01, 10.0}) {
-      const Json result = run_case(
-          small_case(kind, 0.45, count, {{"flow", {{"shear_rate", rate}}}, {"run", {{"dt", 0.001 / rate}}}}));
-      EXPECT_TRUE(sensible_or_precise(result, suspension_range(kind, 0.45), std::string(kind) + " gdot " + std::to_string(rate))) << kind << " gdot " << rate;
-    }
-}
-
 TEST(ExtremeCases, SingleParticleGivesTheDiluteLimitWithEveryIntegrator) {
   const double edge = 7.0;
   const double phi = sphere_volume(radius) / (edge * edge * edge);
@@ -145,28 +225,83 @@ TEST(ExtremeCases, SingleParticleGivesTheDiluteLimitWithEveryIntegrator) {
     }
 }
 
-TEST(ExtremeCases, TwoParticlesStayNearTheDiluteLimit) {
-  // Two particles 0.1 a apart in a box of 5 d: one lubricated pair adds to the two-particle stresslet
-  // but cannot make a dilute suspension (phi = 0.008) dense: below 1 + 10 (2.5 phi).
-  const double edge = 5 * diameter;
-  const double phi = 2 * sphere_volume(radius) / (edge * edge * edge);
-  for (const char* kind : kinds)
-    for (const char* integrator : {"euler", "midpoint", "inertial"}) {
-      const Json result = run_case(inline_case(kind, {Vec3(1, 2, 2), Vec3(1 + 0.7071 * (diameter + 0.1 * radius), 2 + 0.7071 * (diameter + 0.1 * radius), 2)},
-                                               edge, {{"run", {{"integrator", integrator}}}}));
-      EXPECT_TRUE(ran_to_sensible_viscosity(result, {1 + stresslet_floor(kind, phi), 1 + 25 * phi}))
-          << kind << " " << integrator;
-    }
+// Two particles 0.1 a apart on the extensional axis n = (1, 1, 0) / sqrt 2 (defaults otherwise:
+// spheres `full` with the repulsion, bubbles `exact` with LJ). There P E n = 0 (no slide, no spin)
+// and n E n = gdot / 2, so only the squeeze acts: with U'_1 = -s n = -U'_2, force balance on 1,
+// R0 s + 2 a_sq s + 2 a_sq l e - F = 0 (e = n E n, l = r/2, F the direct force, > 0 repulsive), gives
+// s = (F - 2 a_sq l e) / (R0 + 2 a_sq), the pair force on 1 f = a_sq (2 s + 2 l e) n - F n, and
+// Sigma_xy = r n_x f_y / V. The solved lubrication force never exceeds the bare drive 2 a_sq l e (the
+// force at U' = 0). As the pair separates along the extensional axis and turns towards x, a_sq and
+// n_x n_y fall while r l grows by under 5 % over strain 0.2, so the lubrication part of any sample
+// stays below 1.05 x the initial bare drive's r a_sq l e / V. The repulsion (spheres) falls faster
+// than the drive as the gap opens, so the net pair stress may rise a little above the first
+// evaluation (it does for spheres); the bound is on the lubrication alone.
+struct TwoBodyExpectation {
+  double first_evaluation;  // eta_r at the solved X' (euler, midpoint)
+  double drive_bound;       // 1 + stresslet + 1.05 x the bare drive's part: above every sample
+  double dilute;            // 1 + the two particles' stresslet
+};
+
+TwoBodyExpectation two_body_expectation(const std::string& kind, double gap, double edge) {
+  const double a = radius, mu = viscosity, gdot = 1.0, V = edge * edge * edge;
+  const double phi = 2 * sphere_volume(a) / V;
+  const double r = 2 * a + gap, xi = gap / a, L = std::log(1 / xi);
+  const bool sphere = kind == "sphere";
+  const double drag = (sphere ? 6 : 4) * pi * mu * a * (1 + 2.725 * phi - 6.583 * phi * phi);
+  const double a_sq = sphere ? 6 * pi * mu * a * (1 / (4 * xi) + 0.225 * L + 3.0 / 112.0 * xi * L)
+                             : pi * mu * a * (L + 2 * (euler_gamma + std::log(2.0)) - 2);  // c0 with R0 = 4 pi mu a
+  double F = 0;
+  if (sphere) {
+    F = 50 * std::exp(-(50 / a) * gap);  // repulsion defaults: A 50, kappa 50 / a, range 0.12 a > gap
+  } else {
+    const double eps = 0.008, s_lj = 1.8 * a;  // LJ defaults (cut 2.5 sigma > r)
+    F = 4 * eps / r * (9 * std::pow(s_lj / r, 9) - 6 * std::pow(s_lj / r, 6));
+  }
+  const double e = gdot / 2, l = r / 2;
+  const double s = (F - 2 * a_sq * l * e) / (drag + 2 * a_sq);
+  const double dilute = 1 + stresslet_floor(kind, phi);
+  const double scale = mu * gdot * V;
+  // n_x n_y = 1/2: Sigma_xy = r f_n / 2 / V
+  return {dilute + r * (a_sq * (2 * s + 2 * l * e) - F) / 2 / scale, dilute + 1.05 * r * a_sq * 2 * l * e / 2 / scale,
+          dilute};
 }
 
-TEST(ExtremeCases, ExactlyTouchingLatticeRunsOrFailsPrecisely) {
+TEST(ExtremeCases, TwoParticlesStayNearTheDiluteLimit) {
+  const double edge = 5 * diameter, gap = 0.1 * radius;
+  const double c = std::sqrt(0.5) * (diameter + gap);
+  for (const char* kind : kinds) {
+    const TwoBodyExpectation expected = two_body_expectation(kind, gap, edge);
+    for (const char* integrator : {"euler", "midpoint", "inertial"}) {
+      const Json result = run_case(inline_case(kind, {Vec3(1, 2, 2), Vec3(1 + c, 2 + c, 2)}, edge,
+                                               {{"run", {{"integrator", integrator}}}}));
+      ASSERT_TRUE(ran_to_sensible_viscosity(result, {expected.dilute, expected.drive_bound})) << kind << " " << integrator;
+      if (std::string(integrator) != "inertial") {
+        const double first = result["series"][0][1].get<double>();
+        EXPECT_NEAR(first, expected.first_evaluation, 1e-6 * expected.first_evaluation) << kind << " " << integrator;
+      }
+    }
+  }
+}
+
+// The exactly touching simple cubic lattice (phi = pi / 6) at strain 0: every site is a centre of
+// inversion, under which U' is odd and E_inf even, so U' = 0; the torques of the x and y pairs
+// cancel, so W' = 0 too. Then the squeeze has no drive on any pair (n E n = 0 along the axes), direct
+// forces along the axes have no xy virial and the diagonal shells cancel in n_x n_y. Bubbles (squeeze
+// only) are left with the stresslet: eta_r = 1 + phi (1 + 3.64 phi - 6.95 phi^2). Spheres keep the
+// slide of the N pairs along x: f_y = a_sh l gdot on a lever l = a at the floored gap (xi = 0.01),
+// Sigma_xy = N 2a a_sh a gdot / V, i.e. eta_r = 1 + stresslet + (3/2) phi ln(1/xi). After strain 0
+// the lattice deforms and eta_r changes, but it stays bounded and finite.
+TEST(ExactlyTouchingLattice, StartsAtTheViscosityTheSymmetryGives) {
   const int n = 5;  // 125 particles, each touching six
   const double phi = pi / 6;
-  for (const char* kind : kinds)
+  for (const char* kind : kinds) {
+    const double expected = 1 + stresslet_floor(kind, phi) + (std::string(kind) == "sphere" ? 1.5 * phi * std::log(100.0) : 0.0);
     for (const char* integrator : {"euler", "midpoint"}) {
       const Json result = run_case(inline_case(kind, touching_lattice(n), n * diameter, {{"run", {{"integrator", integrator}}}}));
-      EXPECT_TRUE(sensible_or_precise(result, suspension_range(kind, phi), std::string(kind) + " lattice " + integrator)) << kind << " " << integrator;
+      ASSERT_TRUE(ran_to_sensible_viscosity(result, suspension_range(kind, phi))) << kind << " " << integrator;
+      EXPECT_NEAR(result["series"][0][1].get<double>(), expected, 1e-6 * expected) << kind << " " << integrator;
     }
+  }
 }
 
 TEST(ExtremeCases, ExactOverlapInTheInputNamesThePairWithEveryIntegrator) {

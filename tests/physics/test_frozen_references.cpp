@@ -150,6 +150,18 @@ TEST_P(FrozenReference, FirstInertialessStepMatchesTheDenseSolve) {
   expect_stress_parts(d.stress(), reference, k.name);
   expect_eta_parts(d.stress(), k.c, reference, k.name);
   expect_particle_stress(d.particle_stress(), reference, k.name);
+
+  // Euler's step: x += (u_inf(x) + U') dt, u_inf = gdot y e_x (physics.md 3), compared through the
+  // minimum image of the advanced box (wrapping may move a particle across a face).
+  LeesEdwardsBox advanced = k.box;
+  advanced.advance(k.c.run.dt);
+  Normwise moved;
+  for (std::size_t i = 0; i < k.positions.size(); ++i) {
+    const Vec3 velocity = vec3(reference.at("velocities")[i]) + Vec3(k.c.flow.shear_rate * k.positions[i].y(), 0, 0);
+    const Vec3 expected = k.positions[i] + k.c.run.dt * velocity;
+    moved.add(Vec3(advanced.minimum_image(d.positions()[i] - expected)), Vec3::Zero().eval());
+  }
+  EXPECT_LE(moved.largest_difference, 1e-13 * k.c.particles.box_lengths[0]) << k.name << " positions after the step";
 }
 
 TEST_P(FrozenReference, ForcesAtImposedVelocitiesMatchTheReference) {

@@ -63,12 +63,19 @@ int overlapping_pairs(const Json& result) { return result["overlaps"]["max_overl
 
 }  // namespace
 
+// Dense suspensions run, and their order is the model's: eta_r rises with phi (more pairs, closer),
+// and spheres lie above bubbles at each phi (a 1/h squeeze and slide and pump against a logarithmic
+// squeeze only, a rigid far field of 2.5x the bubble stresslet).
 TEST(ExtremeCases, DenseSuspensionsAtPhiHalfAndPointFiftyFiveRun) {
+  std::map<std::string, std::map<double, double>> eta;
   for (const char* kind : kinds)
     for (double phi : {0.5, 0.55}) {
       const Json result = run_case(small_case(kind, phi, count));
-      EXPECT_TRUE(ran_to_sensible_viscosity(result, suspension_range(kind, phi))) << kind << " phi " << phi;
+      ASSERT_TRUE(ran_to_sensible_viscosity(result, suspension_range(kind, phi))) << kind << " phi " << phi;
+      eta[kind][phi] = result["eta_r"].get<double>();
     }
+  for (const char* kind : kinds) EXPECT_GT(eta[kind][0.55], eta[kind][0.5]) << kind;
+  for (double phi : {0.5, 0.55}) EXPECT_GT(eta["sphere"][phi], eta["bubble"][phi]) << phi;
 }
 
 // h_min 1e-4 a raises the coefficient only of pairs closer than the default floor 0.01 a, so it
@@ -99,13 +106,23 @@ TEST(ExtremeCases, GapFloorDownToOneTenThousandthOfTheRadius) {
   EXPECT_TRUE(failed_precisely(inertial));
   EXPECT_TRUE(std::regex_match(inertial["reason"].get<std::string>(), unstable_step_reason)) << inertial["reason"];
 }
+// At 4x the paper's step the inertialess integrators still follow the dt = 0.001 trajectory closely
+// enough for eta_r over strain 0.2: the truncation error (O(dt) euler, O(dt^2) midpoint; see
+// tests/integrators) leaves both within 5 % of eta_r - 1 of the default run (measured 0.14 % bubbles,
+// 0.4 % spheres; the rest is the trajectories' divergence, not the order).
 TEST(ExtremeCases, InertialessIntegratorsRunAtTwiceThePapersTimeStep) {
-  for (const char* kind : kinds)
+  for (const char* kind : kinds) {
+    const double reference = default_result(kind)["eta_r"].get<double>();
+    std::map<std::string, double> error;
     for (const char* integrator : {"euler", "midpoint"}) {
       const Json result =
           run_case(small_case(kind, 0.45, count, {{"run", {{"dt", 0.004}, {"integrator", integrator}}}}));
-      EXPECT_TRUE(ran_to_sensible_viscosity(result, suspension_range(kind, 0.45))) << kind << " " << integrator;
+      ASSERT_TRUE(ran_to_sensible_viscosity(result, suspension_range(kind, 0.45))) << kind << " " << integrator;
+      error[integrator] = std::abs(result["eta_r"].get<double>() - reference);
+      RecordProperty(std::string(kind) + "_" + integrator + "_dt0.004_difference", std::to_string(error[integrator]));
+      EXPECT_LE(error[integrator], 0.05 * (reference - 1)) << kind << " " << integrator;
     }
+  }
 }
 
 TEST(ExtremeCases, InertialSpheresFailAboveTheirStabilityLimitAndRunBelowIt) {
@@ -128,8 +145,14 @@ TEST(ExtremeCases, InertialBubblesRunAtFourTimesThePapersTimeStep) {
   // the spheres', far above 0.004.
   const double bubble_squeeze = pi * viscosity * radius * (std::log(100.0) + 0.5407);
   ASSERT_GT(particle_mass(1) / bubble_squeeze, 10 * 0.004);
+  // Their Stokes number m gdot / (4 pi mu a) is 0.06: velocities lag the inertialess ones by about
+  // that fraction of a relaxation, so eta_r stays within 10 % of eta_r - 1 of the inertialess
+  // default (measured 0.7 %; LAMMPS lubricate/lubricateU differ by 0.01 at phi 0.3, physics.md 12).
   const Json result = run_case(small_case("bubble", 0.45, count, {{"run", {{"dt", 0.004}, {"integrator", "inertial"}}}}));
-  EXPECT_TRUE(ran_to_sensible_viscosity(result, suspension_range("bubble", 0.45)));
+  ASSERT_TRUE(ran_to_sensible_viscosity(result, suspension_range("bubble", 0.45)));
+  const double reference = default_result("bubble")["eta_r"].get<double>();
+  RecordProperty("inertial_bubble_difference", std::to_string(result["eta_r"].get<double>() - reference));
+  EXPECT_LE(std::abs(result["eta_r"].get<double>() - reference), 0.1 * (reference - 1));
 }
 
 // E 0 resolves to no elastic force: its part is 0 and eta_r moves from the default (E 100) by about

@@ -5,7 +5,7 @@
     /usr/bin/python3 analysis/structure.py runs/bubbles --out structure.png
     /usr/bin/python3 analysis/structure.py runs/spheres runs/bubbles --out compare.png   # overlaid
 
-DIR holds trajectory.h5 (or is the file). The values are the H5MD elements that
+DIR holds trajectory.h5md (or is the file). The values are the H5MD elements that
 `froth analyze --write` stores under /observables (g_eta_mean, g_eta_std, q6_mean,
 crystalline_fraction); the strain of each analysed frame is looked up by step in
 /observables/strain. Reference lines: q6 of a perfect FCC lattice (0.5745) and g(eta) = 1 of an
@@ -22,6 +22,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import frothfiles  # noqa: E402
 
 FCC_Q6 = 0.5745
 NEEDED = ("q6_mean", "crystalline_fraction", "g_eta_mean")
@@ -44,9 +47,7 @@ def strain_of_steps(observables, steps):
 
 def load(directory):
     """The analysed frames of one run: x values, x label and the series, or exits with the fix."""
-    path = pathlib.Path(directory)
-    if path.is_dir():
-        path = path / "trajectory.h5"
+    path = frothfiles.trajectory_path(directory)
     try:
         trajectory = h5py.File(path, "r")
     except OSError as error:
@@ -84,7 +85,7 @@ def default_label(directory):
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("dirs", metavar="DIR", nargs="+",
-                        help="run folder with trajectory.h5, or the .h5 file; several are overlaid")
+                        help="run folder with trajectory.h5md, or the file itself; several are overlaid")
     parser.add_argument("--label", action="append", default=[],
                         help="legend label per DIR, in order (default: particles.kind from DIR/case.json)")
     parser.add_argument("--out", default="structure.png", help="output image")

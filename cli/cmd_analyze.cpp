@@ -9,6 +9,7 @@
 
 #include "cli/commands.hpp"
 #include "engine/observables/trajectory_analysis.hpp"
+#include "engine/scenes/run_files.hpp"
 
 namespace froth::cli {
 namespace {
@@ -19,12 +20,6 @@ struct AnalyzeOptions {
   bool all = false;
   bool write = false;
 };
-
-// DIR/trajectory.h5, or DIR itself when it names a file.
-std::string trajectory_path(const std::string& dir) {
-  if (std::filesystem::is_regular_file(dir)) return dir;
-  return (std::filesystem::path(dir) / "trajectory.h5").string();
-}
 
 // Frame indices to analyse; a negative --frame counts from the end (-1 is the last).
 std::vector<std::size_t> chosen_frames(const AnalyzeOptions& options, std::size_t frames) {
@@ -54,7 +49,7 @@ void print_row(const FrameStructure& s, double diameter) {
 }
 
 int run_analyze(const AnalyzeOptions& options) {
-  const std::string path = trajectory_path(options.dir);
+  const std::string path = existing_trajectory_path(options.dir);
   std::vector<FrameStructure> analysed;
   try {
     const std::size_t frames = trajectory_frame_count(path);
@@ -87,7 +82,8 @@ int run_analyze(const AnalyzeOptions& options) {
     std::cerr << "froth analyze: cannot write the observables: " << e.what() << "\n";
     return exit_failed;
   }
-  std::printf("wrote /observables/{g_eta_mean,g_eta_std,q6_mean,crystalline_fraction,q6} for %zu frames to %s\n",
+  if (const auto warning = write_sidecar_or_warning(path)) std::cerr << "froth analyze: warning: " << *warning << "\n";
+  std::printf("wrote /observables/{g_eta_mean,g_eta_std,q6_mean,crystalline_fraction,q6,g_eta} for %zu frames to %s\n",
               analysed.size(), path.c_str());
   return exit_ok;
 }
@@ -105,17 +101,17 @@ Command add_analyze_command(CLI::App& parent) {
       "crystalline fraction, and the position (in d) and height of the first peak of g(r).\n"
       "The box per frame is box/edges with the Lees-Edwards offset of /observables/lees_edwards_offset.\n"
       "Examples:\n"
-      "  froth analyze runs/bubbles                 # the last frame of runs/bubbles/trajectory.h5\n"
+      "  froth analyze runs/bubbles                 # the last frame of runs/bubbles/trajectory.h5md\n"
       "  froth analyze runs/bubbles --frame 0       # the first frame (negative counts from the end)\n"
       "  froth analyze runs/bubbles --all --write   # every frame, stored in the trajectory\n"
       "--write stores them in the H5MD elements /observables/g_eta_mean, g_eta_std, q6_mean,\n"
-      "crystalline_fraction (value [frames]) and q6 (value [frames, N]), one entry per trajectory\n"
-      "frame: frames analysed earlier keep their values, frames never analysed hold NaN. The file is\n"
-      "rewritten atomically. Write into finished runs only: a run resumed into the trajectory\n"
+      "crystalline_fraction (value [frames]), q6 and g_eta (per particle, value [frames, N]), one\n"
+      "entry per trajectory frame: frames analysed earlier keep their values, frames never analysed\n"
+      "hold NaN. The file is rewritten atomically and its XDMF sidecar refreshed. Write into finished runs only: a run resumed into the trajectory\n"
       "afterwards refuses its frames (a warning says so when DIR has no result.json).\n"
       "analysis/structure.py plots them.\n"
       "Exit codes: 0 ok, 2 bad input (no file, no frames, frame out of range, box too small), 1 write failed.");
-  app->add_option("DIR", options->dir, "run folder holding trajectory.h5 (or the .h5 file itself)")->required();
+  app->add_option("DIR", options->dir, "run folder holding trajectory.h5md (or the file itself)")->required();
   auto* frame = app->add_option("--frame", options->frame, "frame index to analyse (default -1: the last)");
   auto* all = app->add_flag("--all", options->all, "analyse every frame");
   frame->excludes(all);

@@ -18,6 +18,8 @@ Command add_table_command(CLI::App& parent);
 Command add_query_command(CLI::App& parent);
 Command add_config_command(CLI::App& parent);
 Command add_analyze_command(CLI::App& parent);
+Command add_export_command(CLI::App& parent);
+Command add_plot_command(CLI::App& parent);
 
 // Exit codes shared by every command.
 inline constexpr int exit_ok = 0;

@@ -2,6 +2,8 @@
 
 #include <cstdlib>
 #include <iostream>
+#include <map>
+#include <string>
 #include <vector>
 
 #include "cli/commands.hpp"
@@ -19,6 +21,27 @@ void prefer_passive_openmp_waits(char** argv) {
   execv("/proc/self/exe", argv);  // returns only on failure: then run with the default policy
 }
 
+// `froth --help` lists each command with one line; the command's full text moves to the end of
+// `froth <command> --help`, after its options.
+void shorten_command_list(const std::vector<froth::cli::Command>& commands) {
+  static const std::map<std::string, std::string> one_line = {
+      {"run", "Run one case (JSON) into a folder: result.json, trajectory, checkpoint"},
+      {"sweep", "Run a campaign of cases into a results database (resumable)"},
+      {"status", "Progress of the campaigns in a database"},
+      {"table", "A campaign's eta_r table and fits (Figure 10), or its fidelity trade-off"},
+      {"query", "One read-only SQL statement on the results database"},
+      {"config", "Build a random overlap-free configuration file"},
+      {"analyze", "Structure of trajectory frames: g(eta), q6, crystalline fraction, g(r) peak"},
+      {"export", "Write a trajectory for OVITO, VMD, LAMMPS (dump) or ParaView (XDMF)"},
+  };
+  for (const froth::cli::Command& command : commands) {
+    const auto found = one_line.find(command.app->get_name());
+    if (found == one_line.end() || command.app->get_description() == found->second) continue;
+    command.app->footer(command.app->get_description() + "\n" + command.app->get_footer());
+    command.app->description(found->second);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -34,7 +57,8 @@ int main(int argc, char** argv) {
   const std::vector<Command> commands = {
       add_run_command(app),   add_sweep_command(app),  add_status_command(app),
       add_table_command(app), add_query_command(app),  add_config_command(app),
-      add_analyze_command(app)};
+      add_analyze_command(app), add_export_command(app), add_plot_command(app)};
+  shorten_command_list(commands);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -8,6 +8,10 @@ packages=(
   libeigen3-dev libsqlite3-dev sqlite3 nlohmann-json3-dev libhdf5-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
   python3 python3-h5py python3-numpy python3-matplotlib
+  # The output tests open froth's files with the real clients (docs/outputs.md). Installed sizes:
+  # python3-mdanalysis 17 MB; lammps with its library and data 66 MB; python3-paraview with
+  # paraview 540 MB (plus shared Qt/VTK/MPI libraries): the largest part of a fresh CI setup.
+  python3-mdanalysis lammps python3-paraview
 )
 
 missing=()

@@ -13,7 +13,7 @@ namespace froth::sweep {
 struct Job {
   std::string case_id;
   std::filesystem::path case_file;  // case.json
-  std::filesystem::path out_dir;    // result.json, trajectory.h5, log
+  std::filesystem::path out_dir;    // result.json, trajectory.h5md, log
   int threads = 1;
 };
 

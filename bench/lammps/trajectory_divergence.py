@@ -31,7 +31,7 @@ def froth_frames(froth, work, strain, every):
     os.makedirs(run_dir, exist_ok=True)
     case_path = os.path.join(run_dir, "case.json")
     json.dump(case, open(case_path, "w"), indent=1)
-    trajectory = os.path.join(run_dir, "out", "trajectory.h5")
+    trajectory = os.path.join(run_dir, "out", "trajectory.h5md")
     if not os.path.exists(trajectory):
         subprocess.run([froth, "run", case_path, "--out", os.path.join(run_dir, "out"), "--threads", "1", "--quiet"],
                        check=True, env=b.single_thread_env())

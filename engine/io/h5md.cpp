@@ -85,9 +85,9 @@ class TimeSeries {
     hdf5::Group group = hdf5::create_group(file, path);
     hdf5::Dataset step = create_extensible(group.id(), "step", H5T_STD_I64LE, {}, deflate_level);
     hdf5::Dataset time = create_extensible(group.id(), "time", H5T_IEEE_F64LE, {}, deflate_level);
-    hdf5::write_string_attribute(time.id(), "unit", "time");
+    hdf5::write_string_attribute(time.id(), froth_unit_attribute, "time");
     hdf5::Dataset value = create_extensible(group.id(), "value", file_type, frame_shape, deflate_level);
-    if (!unit.empty()) hdf5::write_string_attribute(value.id(), "unit", unit);
+    if (!unit.empty()) hdf5::write_string_attribute(value.id(), froth_unit_attribute, unit);
     return TimeSeries(std::move(group), std::move(step), std::move(time), std::move(value));
   }
 
@@ -185,6 +185,15 @@ std::vector<std::string> existing_series(hid_t file) {
   return paths;
 }
 
+// Files written before froth_unit carried H5MD `unit` attributes that readers refuse; appending
+// moves them to froth_unit so that the whole file follows one layout.
+void move_unit_attribute(hid_t dataset) {
+  if (H5Aexists(dataset, "unit") <= 0) return;
+  const std::string unit = hdf5::read_string_attribute(dataset, "unit");
+  hdf5::check(H5Adelete(dataset, "unit"), "remove a unit attribute");
+  if (H5Aexists(dataset, froth_unit_attribute) <= 0) hdf5::write_string_attribute(dataset, froth_unit_attribute, unit);
+}
+
 void require_per_particle(std::size_t size, std::size_t particle_count, const std::string& what) {
   if (size != particle_count)
     throw std::invalid_argument("H5MD: " + what + " has " + std::to_string(size) + " entries for " +
@@ -222,8 +231,12 @@ struct H5mdWriter::State {
     const hdf5::Group units = hdf5::create_group(modules.id(), "units");
     hdf5::write_int_array_attribute(units.id(), "version", {1, 0});
     // Not SI: the case's absolute units (physics.md 1); "length" is the unit of particles.radius.
+    // No dataset carries the H5MD `unit` attribute (readers such as MDAnalysis refuse unit strings
+    // they cannot convert); each carries froth_unit instead, in the notation of this system.
+    hdf5::write_string_attribute(units.id(), "system", units_system);
     hdf5::write_string_attribute(units.id(), "froth_units",
-                                 "length, time, force: the case's own consistent units; 1: dimensionless");
+                                 "length, time, force: the case's own consistent units (length = the unit of "
+                                 "particles.radius); 1: dimensionless. Per dataset in the attribute froth_unit.");
 
     const hdf5::Group particles = hdf5::create_group(root, "particles");
     const hdf5::Group all = hdf5::create_group(particles.id(), "all");
@@ -231,7 +244,7 @@ struct H5mdWriter::State {
     hdf5::write_dataset(all.id(), "species", H5T_STD_I32LE, H5T_NATIVE_INT, {n}, species.data());
     hdf5::write_dataset(all.id(), "radius", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n}, radius.data());
     const hdf5::Dataset radius_dataset = hdf5::open_dataset(all.id(), "radius");
-    hdf5::write_string_attribute(radius_dataset.id(), "unit", "length");
+    hdf5::write_string_attribute(radius_dataset.id(), froth_unit_attribute, "length");
     const hdf5::Group box = hdf5::create_group(all.id(), "box");
     hdf5::write_int_array_attribute(box.id(), "dimension", {3});
     const std::string boundary = options.periodic ? "periodic" : "none";
@@ -247,8 +260,14 @@ struct H5mdWriter::State {
     const std::vector<hsize_t> dims = hdf5::dataset_dims(species.id());
     if (dims.size() != 1 || dims[0] != particle_count)
       throw std::runtime_error("H5MD: '" + path + "' holds a different number of particles");
-    for (const std::string& series_path : existing_series(file.id()))
+    for (const std::string& series_path : existing_series(file.id())) {
+      for (const char* part : {"/time", "/value"})
+        move_unit_attribute(hdf5::open_dataset(file.id(), series_path + part).id());
       series.emplace(series_path, TimeSeries::open(file.id(), series_path));
+    }
+    move_unit_attribute(hdf5::open_dataset(file.id(), std::string(particles_path) + "/radius").id());
+    const hdf5::Group units = hdf5::open_group(file.id(), "h5md/modules/units");
+    if (H5Aexists(units.id(), "system") <= 0) hdf5::write_string_attribute(units.id(), "system", units_system);
     if (series.count(eta_r_parts_path) != 0) {
       const hdf5::Group parts = hdf5::open_group(file.id(), eta_r_parts_path);
       eta_r_part_names = hdf5::read_string_array_attribute(parts.id(), "names");

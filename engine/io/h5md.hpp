@@ -1,14 +1,16 @@
 #pragma once
-// Trajectory files in H5MD 1.1 (https://nongnu.org/h5md/), readable by h5py without options and by
-// MDAnalysis' H5MD reader.
+// Trajectory files in H5MD 1.1 (https://nongnu.org/h5md/), named *.h5md, readable by h5py without
+// options and by MDAnalysis' H5MD reader with convert_units=False (froth's units are the case's own,
+// which no reader can convert: H5MD lets a dataset leave out the `unit` attribute, and froth does;
+// each dataset with a dimension carries `froth_unit` instead, and /h5md/modules/units states the system).
 //
 // Layout (every time-dependent element is a group with `step` int64 [frames], `time` float64
 // [frames] and `value` [frames, ...], chunked, extensible in frames, shuffle + deflate):
 //   /h5md                          version = [1, 1]
 //     author                       name
 //     creator                      name = "froth", version = engine version
-//     modules/units                version = [1, 0]; unit strings are in the case's own units
-//   /particles/all
+//     modules/units                version = [1, 0], system = "froth case units"
+//   /particles/all                 (units below are froth_unit attributes, on `value` and `time`)
 //     position                     float32 [frames, N, 3], unit "length", wrapped into the box
 //     velocity                     float32 [frames, N, 3], unit "length time-1" (if given)
 //     image                        int32 [frames, N, 3] (boundary crossings, no unit)
@@ -49,6 +51,13 @@
 
 namespace froth {
 
+// The file name of a run's trajectory in its output folder, and the name runs before .h5md used.
+inline constexpr const char* trajectory_file_name = "trajectory.h5md";
+inline constexpr const char* legacy_trajectory_file_name = "trajectory.h5";
+// The attribute naming a dataset's unit in the case's unit system (not H5MD's `unit`, see above).
+inline constexpr const char* froth_unit_attribute = "froth_unit";
+inline constexpr const char* units_system = "froth case units";
+
 struct TrajectoryFrame {
   std::int64_t step = 0;
   double time = 0;
@@ -80,7 +89,8 @@ class H5mdWriter {
   // Creates `path` (replacing it) or, with `append`, reopens it to continue after a restart (creating
   // it if missing, setting an unreadable one aside). Appending checks the particle count; frames whose
   // step is >= the first new frame's step (written after the checkpoint the run resumed from) are
-  // dropped before it is written.
+  // dropped before it is written. A file written before froth_unit (H5MD `unit` attributes) is
+  // brought to the current layout when appended to.
   H5mdWriter(const std::string& path, std::size_t particle_count, const std::vector<double>& radius,
              const std::vector<int>& species, const std::string& creator_version, bool append,
              const H5mdOptions& options = {});

@@ -150,6 +150,25 @@ void read_dataset(hid_t dataset, hid_t memory_type, void* data) {
     check(H5Dread(dataset, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "read a dataset");
 }
 
+std::vector<double> read_frame_values(hid_t location, const std::string& name, std::size_t index) {
+  const Dataset dataset = open_dataset(location, name);
+  const std::vector<hsize_t> dims = dataset_dims(dataset.id());
+  if (dims.empty() || index >= dims[0]) throw std::runtime_error("'" + name + "' has no frame " + std::to_string(index));
+  std::vector<hsize_t> start(dims.size(), 0), count = dims;
+  start[0] = index;
+  count[0] = 1;
+  hsize_t elements = 1;
+  for (std::size_t k = 1; k < dims.size(); ++k) elements *= dims[k];
+  const Dataspace file_space(H5Dget_space(dataset.id()), "get a dataspace");
+  check(H5Sselect_hyperslab(file_space.id(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr),
+        "select frame of " + name);
+  const Dataspace memory_space(H5Screate_simple(1, &elements, nullptr), "create a dataspace");
+  std::vector<double> values(elements);
+  check(H5Dread(dataset.id(), H5T_NATIVE_DOUBLE, memory_space.id(), file_space.id(), H5P_DEFAULT, values.data()),
+        "read frame of " + name);
+  return values;
+}
+
 void write_string_dataset(hid_t location, const std::string& name, const std::string& value) {
   if (value.find('\0') != std::string::npos)
     throw std::invalid_argument("HDF5: string for '" + name + "' contains a NUL character");

@@ -41,6 +41,20 @@ void write_dataset(hid_t location, const std::string& name, hid_t file_type, hid
 // Reads the whole dataset into `data` as `memory_type`; the caller sized the buffer from dataset_dims.
 void read_dataset(hid_t dataset, hid_t memory_type, void* data);
 
+// Frame `index` of the dataset `name` (leading dimension = frames), every value converted to double.
+std::vector<double> read_frame_values(hid_t location, const std::string& name, std::size_t index);
+
+// The whole dataset `name` as `memory_type` (T must match it), flattened in row-major order.
+template <typename T>
+std::vector<T> read_whole(hid_t location, const std::string& name, hid_t memory_type) {
+  const Dataset dataset = open_dataset(location, name);
+  hsize_t elements = 1;
+  for (hsize_t extent : dataset_dims(dataset.id())) elements *= extent;
+  std::vector<T> values(elements);
+  read_dataset(dataset.id(), memory_type, values.data());
+  return values;
+}
+
 // A scalar dataset holding one string (no embedded NUL: HDF5 strings end at the first one).
 void write_string_dataset(hid_t location, const std::string& name, const std::string& value);
 std::string read_string_dataset(hid_t location, const std::string& name);

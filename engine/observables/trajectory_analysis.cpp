@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "engine/io/atomic_file.hpp"
+#include "engine/io/h5md.hpp"
 #include "engine/io/hdf5_util.hpp"
 #include "engine/observables/structure.hpp"
 
@@ -33,37 +34,6 @@ std::size_t frames_in(hid_t file) {
   return static_cast<std::size_t>(hdf5::dataset_dims(value.id()).at(0));
 }
 
-// Frame `index` of the dataset `name` (leading dimension frames) as doubles.
-std::vector<double> read_frame_values(hid_t file, const std::string& name, std::size_t index) {
-  const hdf5::Dataset dataset = hdf5::open_dataset(file, name);
-  const std::vector<hsize_t> dims = hdf5::dataset_dims(dataset.id());
-  if (dims.empty() || index >= dims[0])
-    throw std::runtime_error("'" + name + "' has no frame " + std::to_string(index));
-  std::vector<hsize_t> start(dims.size(), 0), count = dims;
-  start[0] = index;
-  count[0] = 1;
-  hsize_t elements = 1;
-  for (std::size_t k = 1; k < dims.size(); ++k) elements *= dims[k];
-  const hdf5::Dataspace file_space(H5Dget_space(dataset.id()), "get a dataspace");
-  hdf5::check(H5Sselect_hyperslab(file_space.id(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr),
-              "select frame of " + name);
-  const hdf5::Dataspace memory_space(H5Screate_simple(1, &elements, nullptr), "create a dataspace");
-  std::vector<double> values(elements);
-  hdf5::check(H5Dread(dataset.id(), H5T_NATIVE_DOUBLE, memory_space.id(), file_space.id(), H5P_DEFAULT, values.data()),
-              "read frame of " + name);
-  return values;
-}
-
-template <typename T>
-std::vector<T> read_whole(hid_t file, const std::string& name, hid_t memory_type) {
-  const hdf5::Dataset dataset = hdf5::open_dataset(file, name);
-  hsize_t elements = 1;
-  for (hsize_t extent : hdf5::dataset_dims(dataset.id())) elements *= extent;
-  std::vector<T> values(elements);
-  hdf5::read_dataset(dataset.id(), memory_type, values.data());
-  return values;
-}
-
 void require_periodic(hid_t file) {
   const hdf5::Group box = hdf5::open_group(file, "particles/all/box");
   const std::vector<std::string> boundary = hdf5::read_string_array_attribute(box.id(), "boundary");
@@ -72,7 +42,7 @@ void require_periodic(hid_t file) {
 }
 
 double monodisperse_diameter(hid_t file) {
-  const std::vector<double> radius = read_whole<double>(file, "particles/all/radius", H5T_NATIVE_DOUBLE);
+  const std::vector<double> radius = hdf5::read_whole<double>(file, "particles/all/radius", H5T_NATIVE_DOUBLE);
   if (radius.empty()) throw std::runtime_error("the trajectory has no particles/all/radius");
   const auto [low, high] = std::minmax_element(radius.begin(), radius.end());
   if (*high - *low > 1e-12 * *high) throw std::runtime_error("the structure measures need equal radii");
@@ -105,9 +75,9 @@ void write_element(hid_t file, const std::string& name, const std::vector<std::i
   if (particles) dims.push_back(*particles);
   hdf5::write_dataset(group.id(), "value", value_type, H5T_NATIVE_DOUBLE, dims, values.data());
   const hdf5::Dataset time = hdf5::open_dataset(group.id(), "time");
-  hdf5::write_string_attribute(time.id(), "unit", "time");
+  hdf5::write_string_attribute(time.id(), froth_unit_attribute, "time");
   const hdf5::Dataset value = hdf5::open_dataset(group.id(), "value");
-  hdf5::write_string_attribute(value.id(), "unit", "1");
+  hdf5::write_string_attribute(value.id(), froth_unit_attribute, "1");
 }
 
 }  // namespace
@@ -129,18 +99,18 @@ TrajectorySnapshot read_trajectory_frame(const std::string& path, std::size_t in
   snapshot.index = index;
   snapshot.diameter = monodisperse_diameter(file.id());
   const std::string position = position_path;
-  snapshot.step = static_cast<std::int64_t>(read_frame_values(file.id(), position + "/step", index).at(0));
-  snapshot.time = read_frame_values(file.id(), position + "/time", index).at(0);
-  const std::vector<double> edges = read_frame_values(file.id(), "particles/all/box/edges/value", index);
+  snapshot.step = static_cast<std::int64_t>(hdf5::read_frame_values(file.id(), position + "/step", index).at(0));
+  snapshot.time = hdf5::read_frame_values(file.id(), position + "/time", index).at(0);
+  const std::vector<double> edges = hdf5::read_frame_values(file.id(), "particles/all/box/edges/value", index);
   if (edges.size() != 9) throw std::runtime_error("box/edges is not 3 x 3 per frame");
   snapshot.box_lengths = Vec3(edges[0], edges[4], edges[8]);
   const bool has_offset = hdf5::link_exists(file.id(), "observables/lees_edwards_offset/value");
   // Without the stored offset the tilt describes the same image lattice (offset flipped by Lx).
   snapshot.lees_edwards_offset =
-      has_offset ? read_frame_values(file.id(), "observables/lees_edwards_offset/value", index).at(0) : edges[3];
+      has_offset ? hdf5::read_frame_values(file.id(), "observables/lees_edwards_offset/value", index).at(0) : edges[3];
   if (hdf5::link_exists(file.id(), "observables/strain/value"))
-    snapshot.strain = read_frame_values(file.id(), "observables/strain/value", index).at(0);
-  const std::vector<double> flat = read_frame_values(file.id(), position + "/value", index);
+    snapshot.strain = hdf5::read_frame_values(file.id(), "observables/strain/value", index).at(0);
+  const std::vector<double> flat = hdf5::read_frame_values(file.id(), position + "/value", index);
   snapshot.positions.resize(flat.size() / 3);
   for (std::size_t i = 0; i < snapshot.positions.size(); ++i)
     snapshot.positions[i] = Vec3(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
@@ -162,9 +132,9 @@ FrameStructure analyze_snapshot(const TrajectorySnapshot& snapshot) {
   s.step = snapshot.step;
   s.time = snapshot.time;
   s.strain = snapshot.strain;
-  const std::vector<double> g_eta = local_correlation(snapshot.positions, box, d);
-  s.g_eta_mean = mean_of(g_eta);
-  s.g_eta_std = spread_of(g_eta, s.g_eta_mean);
+  s.g_eta = local_correlation(snapshot.positions, box, d);
+  s.g_eta_mean = mean_of(s.g_eta);
+  s.g_eta_std = spread_of(s.g_eta, s.g_eta_mean);
   s.q6 = steinhardt_q(snapshot.positions, box, d, 6);
   s.q6_mean = mean_of(s.q6);
   s.crystalline_fraction = crystallinity(snapshot.positions, box, d).fraction;
@@ -187,7 +157,7 @@ namespace {
 std::vector<double> existing_or_nan(hid_t file, const std::string& name, std::size_t expected) {
   const std::string path = "observables/" + name + "/value";
   if (hdf5::link_exists(file, path)) {
-    std::vector<double> values = read_whole<double>(file, path, H5T_NATIVE_DOUBLE);
+    std::vector<double> values = hdf5::read_whole<double>(file, path, H5T_NATIVE_DOUBLE);
     if (values.size() == expected) return values;
   }
   return std::vector<double>(expected, std::nan(""));
@@ -205,14 +175,15 @@ void write_structure_observables(const std::string& path, const std::vector<Fram
     // One entry per trajectory frame, with the positions' step and time, so readers that index
     // observables by frame (MDAnalysis) keep working after a partial analysis.
     const std::string position = position_path;
-    const auto steps = read_whole<std::int64_t>(file.id(), position + "/step", H5T_NATIVE_INT64);
-    const auto times = read_whole<double>(file.id(), position + "/time", H5T_NATIVE_DOUBLE);
+    const auto steps = hdf5::read_whole<std::int64_t>(file.id(), position + "/step", H5T_NATIVE_INT64);
+    const auto times = hdf5::read_whole<double>(file.id(), position + "/time", H5T_NATIVE_DOUBLE);
     const std::size_t count = steps.size();
     std::vector<double> g_eta_mean = existing_or_nan(file.id(), "g_eta_mean", count);
     std::vector<double> g_eta_std = existing_or_nan(file.id(), "g_eta_std", count);
     std::vector<double> q6_mean = existing_or_nan(file.id(), "q6_mean", count);
     std::vector<double> crystalline = existing_or_nan(file.id(), "crystalline_fraction", count);
     std::vector<double> q6 = existing_or_nan(file.id(), "q6", count * n);
+    std::vector<double> g_eta = existing_or_nan(file.id(), "g_eta", count * n);
     for (const FrameStructure& f : frames) {
       if (f.q6.size() != n) throw std::invalid_argument("analysed frames differ in particle count");
       if (f.index >= count || steps[f.index] != f.step)
@@ -221,13 +192,16 @@ void write_structure_observables(const std::string& path, const std::vector<Fram
       g_eta_std[f.index] = f.g_eta_std;
       q6_mean[f.index] = f.q6_mean;
       crystalline[f.index] = f.crystalline_fraction;
+      if (f.g_eta.size() != n) throw std::invalid_argument("analysed frames differ in particle count");
       std::copy(f.q6.begin(), f.q6.end(), q6.begin() + static_cast<std::ptrdiff_t>(f.index * n));
+      std::copy(f.g_eta.begin(), f.g_eta.end(), g_eta.begin() + static_cast<std::ptrdiff_t>(f.index * n));
     }
     write_element(file.id(), "g_eta_mean", steps, times, H5T_IEEE_F64LE, std::nullopt, g_eta_mean);
     write_element(file.id(), "g_eta_std", steps, times, H5T_IEEE_F64LE, std::nullopt, g_eta_std);
     write_element(file.id(), "q6_mean", steps, times, H5T_IEEE_F64LE, std::nullopt, q6_mean);
     write_element(file.id(), "crystalline_fraction", steps, times, H5T_IEEE_F64LE, std::nullopt, crystalline);
     write_element(file.id(), "q6", steps, times, H5T_IEEE_F32LE, n, q6);
+    write_element(file.id(), "g_eta", steps, times, H5T_IEEE_F32LE, n, g_eta);
     hdf5::check(H5Fflush(file.id(), H5F_SCOPE_LOCAL), "flush the trajectory");
   });
 }

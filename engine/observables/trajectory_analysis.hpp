@@ -45,15 +45,17 @@ struct FrameStructure {
   double crystalline_fraction = 0;
   double gr_peak_r = 0;   // position of the highest bin of g(r), length units
   double gr_peak_g = 0;   // its height
-  std::vector<double> q6; // per particle
+  std::vector<double> q6;    // per particle
+  std::vector<double> g_eta; // per particle: the Eq. 6.1 correlation within 1.5 d (what snapshots colour by)
 };
 FrameStructure analyze_snapshot(const TrajectorySnapshot& snapshot);
 
 // The elements write_structure_observables keeps, each with step/time/value and one entry per
 // trajectory frame (the positions' step and time): g_eta_mean, g_eta_std, q6_mean,
-// crystalline_fraction (float64 [frames]) and q6 (float32 [frames, N]).
+// crystalline_fraction (float64 [frames]), q6 and g_eta (float32 [frames, N]).
 inline const std::vector<std::string>& structure_observable_names() {
-  static const std::vector<std::string> names{"g_eta_mean", "g_eta_std", "q6_mean", "crystalline_fraction", "q6"};
+  static const std::vector<std::string> names{"g_eta_mean", "g_eta_std", "q6_mean", "crystalline_fraction", "q6",
+                                              "g_eta"};
   return names;
 }
 

@@ -270,6 +270,7 @@ Json run_push_scene(const Case& c, const RunContext& context) {
     const std::string path = trajectory_path(context.out_dir);
     write_trajectory(path, c, log.frames());
     result["trajectory"] = {{"path", path}, {"frames", log.frames().size()}};
+    if (const auto warning = write_sidecar_or_warning(path)) result["warnings"].push_back(*warning);
   }
   return result;
 }

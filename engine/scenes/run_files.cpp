@@ -3,10 +3,35 @@
 #include <filesystem>
 #include <fstream>
 
+#include "engine/io/h5md.hpp"
+#include "engine/io/xdmf.hpp"
+
 namespace froth {
 
 std::string trajectory_path(const std::string& out_dir) {
-  return (std::filesystem::path(out_dir) / "trajectory.h5").string();
+  return (std::filesystem::path(out_dir) / trajectory_file_name).string();
+}
+
+std::string existing_trajectory_path(const std::string& dir) {
+  if (std::filesystem::is_regular_file(dir)) return dir;
+  const std::filesystem::path legacy = std::filesystem::path(dir) / legacy_trajectory_file_name;
+  const std::string current = trajectory_path(dir);
+  return !std::filesystem::exists(current) && std::filesystem::exists(legacy) ? legacy.string() : current;
+}
+
+void adopt_legacy_trajectory(const std::string& out_dir) {
+  const std::filesystem::path legacy = std::filesystem::path(out_dir) / legacy_trajectory_file_name;
+  const std::string current = trajectory_path(out_dir);
+  if (std::filesystem::exists(legacy) && !std::filesystem::exists(current)) std::filesystem::rename(legacy, current);
+}
+
+std::optional<std::string> write_sidecar_or_warning(const std::string& trajectory_path) {
+  try {
+    write_xdmf_sidecar(trajectory_path);
+    return std::nullopt;
+  } catch (const std::exception& e) {
+    return "the XDMF sidecar of " + trajectory_path + " was not written: " + e.what();
+  }
 }
 
 std::string checkpoint_path(const std::string& out_dir) {

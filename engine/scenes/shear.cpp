@@ -79,10 +79,13 @@ class ShearRun {
     cpu_seconds_ += process_cpu_seconds() - cpu_start;
     if (interrupted_) {
       save_checkpoint();
+      close_trajectory();
       return {{"status", "interrupted"}, {"case_id", case_.case_id}, {"step", dynamics_->step_count()}};
     }
     if (trajectory_) trajectory_->flush();
-    return finish();
+    Json result = finish();
+    if (const auto warning = close_trajectory()) result["warnings"].push_back(*warning);
+    return result;
   }
 
  private:
@@ -102,8 +105,17 @@ class ShearRun {
   void open_trajectory(bool append) {
     if (case_.output.trajectory_every <= 0) return;
     const std::size_t n = dynamics_->positions().size();
+    if (append) adopt_legacy_trajectory(context_.out_dir);
     trajectory_.emplace(trajectory_path(context_.out_dir), n, dynamics_->radii(),
                         std::vector<int>(n, case_.is_bubble() ? 0 : 1), engine_version(), append);
+  }
+
+  // Closes the trajectory and writes its XDMF sidecar (ParaView): a sidecar that cannot be written is
+  // a warning, the run's results stand.
+  std::optional<std::string> close_trajectory() {
+    if (!trajectory_) return std::nullopt;
+    trajectory_.reset();
+    return write_sidecar_or_warning(trajectory_path(context_.out_dir));
   }
 
   void advance() {

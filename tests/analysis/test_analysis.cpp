@@ -61,10 +61,10 @@ fs::path scratch(const std::string& name) {
 // arbitrary one for the gas, so the box read back must carry it.
 constexpr double gas_offset = 2.345;
 
-// DIR/trajectory.h5 with frame 0 a perfect FCC lattice (step 0) and frame 1 an ideal gas (step 500).
+// DIR/trajectory.h5md with frame 0 a perfect FCC lattice (step 0) and frame 1 an ideal gas (step 500).
 fs::path write_lattice_and_gas(const std::string& name) {
   const fs::path dir = scratch(name);
-  H5mdWriter writer((dir / "trajectory.h5").string(), particle_count, std::vector<double>(particle_count, radius),
+  H5mdWriter writer((dir / "trajectory.h5md").string(), particle_count, std::vector<double>(particle_count, radius),
                     std::vector<int>(particle_count, 0), "test", false);
   const Positions lattice = fcc_positions();
   const Positions gas = random_positions(7);
@@ -95,7 +95,7 @@ bool python_has(const std::string& modules) {
 }
 
 TEST(TrajectoryAnalysis, ReadsTheFrameAsWritten) {
-  const fs::path file = write_lattice_and_gas("read") / "trajectory.h5";
+  const fs::path file = write_lattice_and_gas("read") / "trajectory.h5md";
   EXPECT_EQ(trajectory_frame_count(file.string()), 2u);
   const TrajectorySnapshot gas = read_trajectory_frame(file.string(), 1);
   EXPECT_EQ(gas.step, 500);
@@ -111,7 +111,7 @@ TEST(TrajectoryAnalysis, ReadsTheFrameAsWritten) {
 }
 
 TEST(TrajectoryAnalysis, FccLatticeIsCrystallineAndGasIsNot) {
-  const fs::path file = write_lattice_and_gas("measures") / "trajectory.h5";
+  const fs::path file = write_lattice_and_gas("measures") / "trajectory.h5md";
   const FrameStructure lattice = analyze_snapshot(read_trajectory_frame(file.string(), 0));
   EXPECT_NEAR(lattice.q6_mean, 0.5745, 5e-4);
   EXPECT_DOUBLE_EQ(lattice.crystalline_fraction, 1.0);
@@ -160,7 +160,7 @@ assert o["g_eta_mean"]["value"].shape == (2,)
 assert f["particles/all/position/value"].shape[0] == 2
 print("ok")
 )";
-  EXPECT_EQ(run("/usr/bin/python3 " + script.string() + " " + (dir / "trajectory.h5").string() + " " +
+  EXPECT_EQ(run("/usr/bin/python3 " + script.string() + " " + (dir / "trajectory.h5md").string() + " " +
                     std::to_string(particle_count), output),
             0)
       << output;
@@ -177,13 +177,13 @@ TEST(AnalyzeCommand, OneFrameAndBadInputExitTwo) {
   EXPECT_NE(output.find("no trajectory file"), std::string::npos) << output;
   // A trajectory opened but never given a frame.
   const fs::path empty = scratch("empty");
-  { H5mdWriter writer((empty / "trajectory.h5").string(), 1, {radius}, {0}, "test", false); }
+  { H5mdWriter writer((empty / "trajectory.h5md").string(), 1, {radius}, {0}, "test", false); }
   EXPECT_EQ(run(std::string(FROTH_BINARY) + " analyze " + empty.string(), output), 2) << output;
   EXPECT_NE(output.find("no frames"), std::string::npos) << output;
 }
 
 TEST(TrajectoryAnalysis, PartialWritesFillTheirFramesAndKeepEarlierOnes) {
-  const fs::path file = write_lattice_and_gas("partial") / "trajectory.h5";
+  const fs::path file = write_lattice_and_gas("partial") / "trajectory.h5md";
   const FrameStructure lattice = analyze_snapshot(read_trajectory_frame(file.string(), 0));
   const FrameStructure gas = analyze_snapshot(read_trajectory_frame(file.string(), 1));
   write_structure_observables(file.string(), {gas});

@@ -1,8 +1,9 @@
 """Checks a froth H5MD trajectory against the values the C++ test wrote (tests/io/test_h5md.cpp).
 
-usage: check_h5md.py TRAJECTORY.h5 EXPECTED.json
-Exits non-zero, listing every failure, when the structure, units, shapes or values are wrong. Uses
-only h5py and numpy; also reads the file with MDAnalysis when that is importable.
+usage: check_h5md.py TRAJECTORY.h5md EXPECTED.json
+Exits non-zero, listing every failure, when the structure, units, shapes or values are wrong, or when
+MDAnalysis (python3-mdanalysis, installed by scripts/setup.sh) cannot be imported or cannot read the
+file as it is, without any change to MDAnalysis.
 """
 import json
 import sys
@@ -45,17 +46,19 @@ def check_element(group, name, frames, value_shape, dtype, unit, expected):
     check(time.dtype == np.float64, f"{time.name} is {time.dtype}, not float64")
     check(np.array_equal(step[()], [f["step"] for f in expected]), f"{step.name} values")
     check(np.array_equal(time[()], [f["time"] for f in expected]), f"{time.name} values")
-    check(as_text(time.attrs.get("unit", "")) == "time", f"{time.name} unit")
+    check("unit" not in time.attrs, f"{time.name} has an H5MD unit attribute")
+    check(as_text(time.attrs.get("froth_unit", "")) == "time", f"{time.name} froth_unit")
     check(value.shape == (frames,) + value_shape, f"{value.name} shape {value.shape}")
     check(value.dtype == dtype, f"{value.name} is {value.dtype}, not {dtype}")
     check(value.maxshape[0] is None, f"{value.name} is not extensible")
     check(value.chunks is not None, f"{value.name} is not chunked")
     check(value.compression == "gzip" and value.shuffle, f"{value.name} is not shuffled + deflated")
+    check("unit" not in value.attrs, f"{value.name} has an H5MD unit attribute, which readers refuse")
     if unit is None:
-        check("unit" not in value.attrs, f"{value.name} should have no unit")
+        check("froth_unit" not in value.attrs, f"{value.name} should have no unit")
     else:
-        check(as_text(value.attrs.get("unit", "")) == unit,
-              f"{value.name} unit {value.attrs.get('unit')!r} != {unit!r}")
+        check(as_text(value.attrs.get("froth_unit", "")) == unit,
+              f"{value.name} froth_unit {value.attrs.get('froth_unit')!r} != {unit!r}")
     return value[()]
 
 
@@ -66,6 +69,7 @@ def check_header(f, expected):
     check(as_text(h5md["creator"].attrs["name"]) == "froth", "h5md/creator name")
     check(as_text(h5md["creator"].attrs["version"]) == expected["creator_version"], "h5md/creator version")
     check(list(h5md["modules/units"].attrs["version"]) == [1, 0], "units module version")
+    check(as_text(h5md["modules/units"].attrs.get("system", "")) == "froth case units", "units module system")
 
 
 def check_particles(f, expected):
@@ -74,7 +78,8 @@ def check_particles(f, expected):
     fr = expected["frames"]
     check(np.array_equal(all_["species"][()], expected["species"]), "species")
     check(np.array_equal(all_["radius"][()], expected["radius"]), "radius")
-    check(as_text(all_["radius"].attrs["unit"]) == "length", "radius unit")
+    check(as_text(all_["radius"].attrs.get("froth_unit", "")) == "length", "radius froth_unit")
+    check("unit" not in all_["radius"].attrs, "radius has an H5MD unit attribute")
     lengths = np.array([x["box_lengths"] for x in fr])
     position_tolerance = 4 * np.finfo(np.float32).eps * lengths.max()
 
@@ -126,36 +131,49 @@ def check_observables(f, expected):
 
 def check_every_quantity_has_a_unit(f):
     def visit(name, item):
-        if isinstance(item, h5py.Dataset) and name.endswith("/value") and not name.endswith("image/value"):
-            check("unit" in item.attrs, f"{name} has no unit")
+        if not isinstance(item, h5py.Dataset):
+            return
+        check("unit" not in item.attrs, f"{name} has an H5MD unit attribute")
+        if name.endswith("/value") and not name.endswith("image/value"):
+            check("froth_unit" in item.attrs, f"{name} has no froth_unit")
     f.visititems(visit)
 
 
 def check_with_mdanalysis(path, expected):
+    """Reads the file with stock MDAnalysis, both ways a user would, and compares every frame.
+
+    froth's units are the case's own, which MDAnalysis cannot convert, so both calls say
+    convert_units=False; Universe also needs n_atoms, because MDAnalysis 2.4's minimal topology
+    otherwise passes convert_units on to a function that does not take it.
+    """
     try:
+        import MDAnalysis
         from MDAnalysis.coordinates.H5MD import H5MDReader
-    except ImportError:
-        print("MDAnalysis not importable: skipped")
+    except ImportError as error:
+        failures.append(f"MDAnalysis is not importable ({error}): run scripts/setup.sh (python3-mdanalysis)")
         return
     fr = expected["frames"]
-    # froth's units are the case's own ("length", "time"), which MDAnalysis' unit table does not know:
-    # it refuses such a file even with convert_units=False, unless told that these units have no
-    # conversion. That is what an analysis script has to do too.
-    table = H5MDReader._unit_translation
-    table["time"].setdefault("time", None)
-    table["length"].setdefault("length", None)
-    table["velocity"].setdefault("length time-1", None)
     reader = H5MDReader(path, convert_units=False)
-    check(reader.n_frames == len(fr), f"MDAnalysis frames {reader.n_frames}")
-    check(reader.n_atoms == expected["count"], f"MDAnalysis atoms {reader.n_atoms}")
-    for index, ts in enumerate(reader):
-        close(ts.positions, fr[index]["position"], 1e-5 * max(fr[index]["box_lengths"]), f"MDAnalysis frame {index}")
-        close(ts.velocities, fr[index]["velocity"], 1e-5 * 10, f"MDAnalysis velocities {index}")
-        close(ts.dimensions[:3], np.hypot(fr[index]["box_lengths"], [0, fr[index]["tilt"], 0]), 1e-4,
-              f"MDAnalysis box lengths {index}")
-        check(ts.data["step"] == fr[index]["step"], f"MDAnalysis step {index}")
+    compare_with_mdanalysis(reader, fr, expected["count"], "H5MDReader")
     reader.close()
-    print("MDAnalysis read the trajectory")
+    universe = MDAnalysis.Universe(path, n_atoms=expected["count"], convert_units=False)
+    check(universe.trajectory.format == "H5MD", f"Universe read {path} as {universe.trajectory.format}")
+    compare_with_mdanalysis(universe.trajectory, fr, expected["count"], "Universe")
+    check(universe.trajectory.units == {"time": None, "length": None, "velocity": None, "force": None},
+          f"MDAnalysis found units {universe.trajectory.units}: froth writes none it could convert")
+    print(f"MDAnalysis {MDAnalysis.__version__} read the trajectory")
+
+
+def compare_with_mdanalysis(trajectory, fr, count, how):
+    check(trajectory.n_frames == len(fr), f"{how}: frames {trajectory.n_frames}")
+    check(trajectory.n_atoms == count, f"{how}: atoms {trajectory.n_atoms}")
+    for index, ts in enumerate(trajectory):
+        close(ts.positions, fr[index]["position"], 1e-5 * max(fr[index]["box_lengths"]), f"{how} frame {index}")
+        close(ts.velocities, fr[index]["velocity"], 1e-5 * 10, f"{how} velocities {index}")
+        close(ts.dimensions[:3], np.hypot(fr[index]["box_lengths"], [0, fr[index]["tilt"], 0]), 1e-4,
+              f"{how} box lengths {index}")
+        check(ts.data["step"] == fr[index]["step"], f"{how} step {index}")
+        close(ts.data["strain"], fr[index]["strain"], 1e-12, f"{how} observables/strain {index}")
 
 
 def main():

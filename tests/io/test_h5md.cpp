@@ -23,7 +23,9 @@ fs::path fresh_directory(const std::string& name) {
   return dir;
 }
 
-bool python_has_h5py() { return std::system("/usr/bin/python3 -c 'import h5py' >/dev/null 2>&1") == 0; }
+bool python_has(const std::string& modules) {
+  return std::system(("/usr/bin/python3 -c 'import " + modules + "' >/dev/null 2>&1").c_str()) == 0;
+}
 
 nlohmann::json to_json(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 nlohmann::json to_json(const Mat3& m) {
@@ -109,9 +111,11 @@ const std::vector<double> radii(MovingSystem::count, 0.7);
 const std::vector<int> species{0, 1, 0, 1, 0, 1, 1};
 
 TEST(H5md, FileMatchesTheLayoutCheckedByPython) {
-  if (!python_has_h5py()) GTEST_SKIP() << "/usr/bin/python3 has no h5py";
+  // The check needs both: a fresh machine without them fails here, saying so, instead of skipping.
+  ASSERT_TRUE(python_has("h5py, numpy, MDAnalysis"))
+      << "/usr/bin/python3 lacks h5py, numpy or MDAnalysis: run scripts/setup.sh (python3-h5py, python3-mdanalysis)";
   const fs::path dir = fresh_directory("layout");
-  const std::string path = (dir / "trajectory.h5").string();
+  const std::string path = (dir / "trajectory.h5md").string();
   MovingSystem system;
   nlohmann::json expected{{"count", MovingSystem::count}, {"creator_version", "froth test (abc123)"},
                           {"radius", radii}, {"species", species}};
@@ -154,7 +158,7 @@ std::vector<double> strains_of(const std::string& path) {
 
 TEST(H5md, AppendingAfterARestartDropsFramesFromTheResumedStepOn) {
   const fs::path dir = fresh_directory("append");
-  const std::string path = (dir / "trajectory.h5").string();
+  const std::string path = (dir / "trajectory.h5md").string();
   MovingSystem system;
   {
     H5mdWriter writer(path, MovingSystem::count, radii, species, "v", false);
@@ -190,7 +194,7 @@ TEST(H5md, AppendingAfterARestartDropsFramesFromTheResumedStepOn) {
 
 TEST(H5md, AppendingToAMissingFileCreatesIt) {
   const fs::path dir = fresh_directory("append_missing");
-  const std::string path = (dir / "trajectory.h5").string();
+  const std::string path = (dir / "trajectory.h5md").string();
   MovingSystem system;
   {
     H5mdWriter writer(path, MovingSystem::count, radii, species, "v", true);
@@ -202,7 +206,7 @@ TEST(H5md, AppendingToAMissingFileCreatesIt) {
 
 TEST(H5md, AppendingToAnUnreadableFileSetsItAsideAndStartsAgain) {
   const fs::path dir = fresh_directory("append_unreadable");
-  const std::string path = (dir / "trajectory.h5").string();
+  const std::string path = (dir / "trajectory.h5md").string();
   MovingSystem system;
   {
     H5mdWriter writer(path, MovingSystem::count, radii, species, "v", false);
@@ -223,7 +227,7 @@ TEST(H5md, AppendingToAnUnreadableFileSetsItAsideAndStartsAgain) {
 
 TEST(H5md, AppendingWithAnotherParticleCountFails) {
   const fs::path dir = fresh_directory("append_count");
-  const std::string path = (dir / "trajectory.h5").string();
+  const std::string path = (dir / "trajectory.h5md").string();
   { H5mdWriter writer(path, MovingSystem::count, radii, species, "v", false); }
   EXPECT_THROW(H5mdWriter(path, 3, {0.7, 0.7, 0.7}, {0, 0, 0}, "v", true), std::runtime_error);
   fs::remove_all(dir);
@@ -231,7 +235,7 @@ TEST(H5md, AppendingWithAnotherParticleCountFails) {
 
 TEST(H5md, FramesMustKeepTheElementsOfTheFirstFrame) {
   const fs::path dir = fresh_directory("layout_fixed");
-  const std::string path = (dir / "trajectory.h5").string();
+  const std::string path = (dir / "trajectory.h5md").string();
   MovingSystem system;
   H5mdWriter writer(path, MovingSystem::count, radii, species, "v", false);
   writer.write_frame(system.frame(0, 0));
@@ -257,7 +261,7 @@ TEST(H5md, FramesMustKeepTheElementsOfTheFirstFrame) {
 
 TEST(H5md, AnOpenBoxHasNoPeriodicBoundaries) {
   const fs::path dir = fresh_directory("open_box");
-  const std::string path = (dir / "trajectory.h5").string();
+  const std::string path = (dir / "trajectory.h5md").string();
   const LeesEdwardsBox box = LeesEdwardsBox::open();
   const Positions positions{Vec3(-1.0, 0, 0), Vec3(1.0, 0, 0)};
   {

@@ -73,8 +73,8 @@ TEST(Restart, KilledAndResumedRunEqualsTheContinuousRunBitForBit) {
                               "k = 'particles/all/position/'; "
                               "sys.exit(0 if numpy.array_equal(a[k+'value'][:], b[k+'value'][:]) and "
                               "numpy.array_equal(a[k+'step'][:], b[k+'step'][:]) and len(a[k+'step']) == 15 else 1)\" ";
-  EXPECT_EQ(shell(compare + (dir / "continuous" / "trajectory.h5").string() + " " +
-                  (dir / "resumed" / "trajectory.h5").string()),
+  EXPECT_EQ(shell(compare + (dir / "continuous" / "trajectory.h5md").string() + " " +
+                  (dir / "resumed" / "trajectory.h5md").string()),
             0);
   EXPECT_FALSE(fs::exists(dir / "resumed" / "checkpoint.h5"));  // superseded by the result
   fs::remove_all(dir);

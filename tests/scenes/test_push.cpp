@@ -112,7 +112,7 @@ TEST(PushScene, FramesAndTrajectoryCoverTheRun) {
   EXPECT_DOUBLE_EQ(overall_min / 0.8, min_distance(result));
   ASSERT_TRUE(result.contains("trajectory"));
   EXPECT_EQ(result["trajectory"]["frames"], frames.size());
-  EXPECT_TRUE(std::filesystem::exists(dir / "trajectory.h5"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "trajectory.h5md"));
   std::filesystem::remove_all(dir);
 }
 

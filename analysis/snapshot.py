@@ -13,7 +13,7 @@ in; the dashed parallelogram is the sheared cell of that frame (xy tilt = the Le
 
 Colours (--color):
   stress  the particle's shear stress Sigma_xy (/observables/particle_stress, written by every
-          shear run; the case's force / length^2 units), on a scale symmetric about 0
+          shear run; the case's force / length^2 units); red-blue about 0 when it has both signs
   g_eta   the local correlation of the paper's Eq. 6.1 within 1.5 d (/observables/g_eta)
   q6      Steinhardt q6 within 1.5 d (/observables/q6)
 g_eta and q6 exist after `froth analyze DIR --all --write`; frames never analysed hold NaN and
@@ -39,7 +39,7 @@ import h5py  # noqa: E402
 
 SCRIPT = "snapshot.py"
 COLOURS = {
-    "stress": ("particle stress $\\Sigma_{xy}$", "RdBu_r"),
+    "stress": ("particle stress $\\Sigma_{xy}$", "plasma"),
     "g_eta": ("local correlation $g(\\eta)$ (Eq. 6.1)", "viridis"),
     "q6": ("Steinhardt $q_6$", "viridis"),
 }
@@ -109,9 +109,6 @@ def draw(ax, frame, scale, norm, cmap):
     lx, ly, tilt = frame["edges"][0, 0], frame["edges"][1, 1], frame["edges"][1, 0]
     ax.plot([0, lx, lx, 0, 0], [0, 0, ly, ly, 0], color="black", linewidth=0.8)
     ax.plot([0, lx, lx + tilt, tilt, 0], [0, 0, ly, ly, 0], color="black", linewidth=0.8, linestyle="--")
-    margin = frame["radius"].max()
-    ax.set_xlim(min(0, tilt) - margin, lx + max(0, tilt) + margin)
-    ax.set_ylim(-margin, ly + margin)
     ax.set_aspect("equal")
     ax.set_xlabel("x (flow)")
     ax.set_ylabel("y (gradient)")
@@ -119,14 +116,25 @@ def draw(ax, frame, scale, norm, cmap):
     return discs
 
 
+def set_limits(ax, frames):
+    """One view for every panel: the largest box and tilt range of the frames shown."""
+    margin = max(f["radius"].max() for f in frames)
+    left = min(min(0.0, f["edges"][1, 0]) for f in frames)
+    right = max(f["edges"][0, 0] + max(0.0, f["edges"][1, 0]) for f in frames)
+    top = max(f["edges"][1, 1] for f in frames)
+    ax.set_xlim(left - margin, right + margin)
+    ax.set_ylim(-margin, top + margin)
+
+
 def colour_scale(frames, colour):
+    """(norm, colour map) shared by every panel. Stress of both signs: diverging about 0."""
     values = np.concatenate([f["values"] for f in frames])
     values = values[np.isfinite(values)]
     low, high = (values.min(), values.max()) if values.size else (0.0, 1.0)
-    if colour == "stress":
-        bound = max(abs(low), abs(high)) or 1.0
-        return matplotlib.colors.Normalize(-bound, bound)
-    return matplotlib.colors.Normalize(low, high if high > low else low + 1)
+    if colour == "stress" and low < 0 < high:
+        bound = max(-low, high)
+        return matplotlib.colors.Normalize(-bound, bound), "RdBu_r"
+    return matplotlib.colors.Normalize(low, high if high > low else low + 1), COLOURS[colour][1]
 
 
 def main():
@@ -143,15 +151,18 @@ def main():
     if args.pair and args.frame != -1:
         parser.error("--pair shows frames 0 and -1; leave out --frame")
     requested = [0, -1] if args.pair else [args.frame]
-    rows = [[read_frame(d, k, args.color) for k in requested] for d in args.dirs]
-    frames = [f for row in rows for f in row]
-    label, cmap = COLOURS[args.color]
-    norm = colour_scale(frames, args.color)
-    figure, axes = plt.subplots(len(rows), len(requested), figsize=(4.2 * len(requested) + 0.8, 4.0 * len(rows)),
-                                squeeze=False)
-    for row, row_axes in zip(rows, axes):
+    # panels[row][column]: one run's frames side by side; two runs side by side, frames down.
+    by_run = [[read_frame(d, k, args.color) for k in requested] for d in args.dirs]
+    panels = by_run if len(args.dirs) == 1 else [list(row) for row in zip(*by_run)]
+    frames = [f for row in panels for f in row]
+    label = COLOURS[args.color][0]
+    norm, cmap = colour_scale(frames, args.color)
+    rows, columns = len(panels), len(panels[0])
+    figure, axes = plt.subplots(rows, columns, figsize=(4.2 * columns + 0.8, 3.9 * rows), squeeze=False)
+    for row, row_axes in zip(panels, axes):
         for frame, ax in zip(row, row_axes):
             discs = draw(ax, frame, 0.5 if args.half_size else 1.0, norm, cmap)
+            set_limits(ax, frames)
     figure.colorbar(discs, ax=axes.ravel().tolist(), label=label, shrink=0.85)
     frothfiles.save(figure, args.out)
 

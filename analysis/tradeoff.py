@@ -9,7 +9,7 @@ Reads `froth table NAME --tradeoff --format json` (docs/fidelity.md): with --db 
 (the froth binary from --froth, default build/froth of this checkout, else `froth` on PATH), with
 --json it reads its saved output. One panel per system; per knob one colour, each setting a point
 at x = its CPU cost relative to the reference and y = its eta_r minus the reference's in percent,
-with the combined standard error as the error bar. The reference sits at (1, 0); the grey band is
+with the combined standard error as the error bar. The reference is the star at (1, 0); the grey band is
 the 2 % agreement bound; filled points agree with the reference, open ones do not; the cheapest
 agreeing setting of each knob is ringed. Settings not done (failed, pending) are left out. The
 output format follows the extension of --out (png, pdf, svg).
@@ -58,11 +58,11 @@ def load_report(args):
 
 
 def points(knob, reference):
-    """(cost, difference %, error %, agrees, cheapest, label) of every setting with both numbers."""
+    """(cost, difference %, error %, agrees, cheapest, label) of every non-reference setting with numbers."""
     out = []
     for s in knob["settings"]:
         agreement, cost = s.get("agreement"), s.get("cost_vs_reference")
-        if not agreement or cost is None:
+        if s["reference"] or not agreement or cost is None:
             continue
         combined = agreement.get("combined_stderr")
         error = 100 * combined / reference if combined is not None and reference else 0.0
@@ -76,11 +76,12 @@ def draw_system(ax, system, tolerance_percent):
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     ax.axhspan(-tolerance_percent, tolerance_percent, color="0.9", zorder=0)
     ax.axhline(0, color="0.5", linewidth=0.6)
+    ax.plot(1, 0, "*", color="black", markersize=10, label="reference", zorder=3)
     for k, knob in enumerate(system["knobs"]):
         colour = colours[k % len(colours)]
-        for cost, difference, error, agrees, cheapest, label in points(knob, reference):
+        for n, (cost, difference, error, agrees, cheapest, label) in enumerate(points(knob, reference)):
             ax.errorbar(cost, difference, yerr=error, fmt="o", color=colour, markerfacecolor=colour if agrees else "white",
-                        markersize=5, capsize=2, label=knob["knob"] if label == knob["settings"][0]["setting"] else None)
+                        markersize=5, capsize=2, label=knob["knob"] if n == 0 else None)
             if cheapest:
                 ax.plot(cost, difference, "o", markersize=11, markerfacecolor="none", markeredgecolor=colour)
             ax.annotate(label, (cost, difference), fontsize=5, xytext=(3, 3), textcoords="offset points")

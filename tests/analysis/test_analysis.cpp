@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <random>
 #include <string>
@@ -145,7 +146,12 @@ TEST(AnalyzeCommand, PrintsWritesAndH5pyReadsTheObservables) {
   EXPECT_NE(output.find("0.574"), std::string::npos) << output;
   // Writing again replaces the elements rather than failing on existing ones.
   ASSERT_EQ(run(std::string(FROTH_BINARY) + " analyze " + dir.string() + " --all --write", output), 0) << output;
-  if (!python_has("h5py, numpy")) GTEST_SKIP() << "/usr/bin/python3 lacks h5py: the file check is skipped";
+  // The sidecar is refreshed with the new per-particle fields, so ParaView shows them.
+  std::ifstream sidecar(dir / "trajectory.xdmf");
+  const std::string xdmf((std::istreambuf_iterator<char>(sidecar)), std::istreambuf_iterator<char>());
+  EXPECT_NE(xdmf.find("trajectory.h5md:/observables/g_eta/value"), std::string::npos) << xdmf.substr(0, 2000);
+  EXPECT_NE(xdmf.find("trajectory.h5md:/observables/q6/value"), std::string::npos);
+  ASSERT_TRUE(python_has("h5py, numpy")) << "/usr/bin/python3 lacks h5py or numpy: run scripts/setup.sh";
   const fs::path script = dir / "check.py";
   std::ofstream(script) << R"(import sys, h5py, numpy as np
 f = h5py.File(sys.argv[1], "r")
@@ -157,6 +163,10 @@ assert abs(q6[0] - 0.5745) < 5e-4 and q6[1] < 0.45, q6
 assert list(o["crystalline_fraction"]["value"][()]) [0] == 1.0
 assert o["q6"]["value"].shape == (2, int(sys.argv[2])), o["q6"]["value"].shape
 assert o["g_eta_mean"]["value"].shape == (2,)
+g_eta = o["g_eta"]["value"][()].astype(float)
+assert g_eta.shape == (2, int(sys.argv[2])), g_eta.shape
+assert np.allclose(g_eta.mean(axis=1), o["g_eta_mean"]["value"][()], rtol=1e-6), (g_eta.mean(axis=1), o["g_eta_mean"]["value"][()])
+assert np.allclose(g_eta.std(axis=1), o["g_eta_std"]["value"][()], rtol=1e-5)
 assert f["particles/all/position/value"].shape[0] == 2
 print("ok")
 )";

@@ -129,6 +129,20 @@ TEST(Pictures, SeriesMarksTheSteadyWindowAndBlocks) {
       script("series.py", runs().bubbles.string() + " " + runs().spheres.string() + " --out " + image.string());
   EXPECT_EQ(drawn.code, 0) << drawn.text;
   expect_image(image);
+  // The drawn blocks are the engine's: their count and scatter give result.json's blocks and stderr.
+  for (const fs::path& dir : {runs().bubbles, runs().spheres}) {
+    const CommandOutput blocks = run_command(
+        python + "-c \"import sys, json, math; sys.path.insert(0, '" + analysis + "'); import series; "
+                 "run = series.load('" + dir.string() + "'); "
+                 "means = [m for _, _, m in series.block_means(run['strain'], run['eta_r'], run['steady_from'], "
+                 "run['block_strain'], run['end'])]; "
+                 "result = json.load(open('" + (dir / "result.json").string() + "')); "
+                 "mean = sum(means) / len(means); "
+                 "se = math.sqrt(sum((m - mean) ** 2 for m in means) / (len(means) - 1) / len(means)); "
+                 "assert len(means) == result['blocks'] == 2, (means, result['blocks']); "
+                 "assert abs(se - result['eta_r_stderr']) < 1e-12, (se, result['eta_r_stderr']); print('blocks ok')\"");
+    EXPECT_EQ(blocks.code, 0) << blocks.text;
+  }
   const CommandOutput missing = script("series.py", (runs().root / "nowhere").string() + " --out /dev/null");
   EXPECT_NE(missing.code, 0);
   EXPECT_NE(missing.text.find("result.json"), std::string::npos) << missing.text;

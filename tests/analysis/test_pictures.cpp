@@ -71,6 +71,17 @@ void expect_image(const fs::path& path, std::uintmax_t min_bytes = 15000) {
   EXPECT_LT(fs::file_size(path), 5u << 20) << path;
 }
 
+// The discs are drawn: in the left half of a snapshot PNG (the first panel, not the colour bar) at
+// least 15 % of the pixels are coloured (channel spread > 0.15). Lines and text alone give ~0 %.
+void expect_discs(const fs::path& png) {
+  const CommandOutput measured = run_command(
+      python + "-c \"import matplotlib.image as image; a = image.imread('" + png.string() + "')[..., :3]; "
+               "h, w = a.shape[:2]; r = a[int(.15 * h):int(.85 * h), int(.1 * w):int(.6 * w)]; "
+               "share = ((r.max(axis=2) - r.min(axis=2)) > 0.15).mean(); "
+               "assert share > 0.15, f'only {share:.3f} of the panel is coloured'\"");
+  EXPECT_EQ(measured.code, 0) << png << ": " << measured.text;
+}
+
 CommandOutput script(const std::string& name, const std::string& arguments) {
   return run_command(python + analysis + name + " " + arguments);
 }
@@ -97,6 +108,7 @@ TEST(Pictures, SnapshotDrawsEachColouringAndLayout) {
         script("snapshot.py", runs().bubbles.string() + " --color " + colour + " --out " + image.string());
     EXPECT_EQ(drawn.code, 0) << drawn.text;
     expect_image(image);
+    expect_discs(image);
   }
   const fs::path pair = out / "pair.pdf";
   EXPECT_EQ(script("snapshot.py", runs().bubbles.string() + " --pair --half-size --out " + pair.string()).code, 0);
@@ -106,6 +118,7 @@ TEST(Pictures, SnapshotDrawsEachColouringAndLayout) {
       script("snapshot.py", runs().spheres.string() + " " + runs().bubbles.string() + " --pair --out " + both.string());
   EXPECT_EQ(side_by_side.code, 0) << side_by_side.text;
   expect_image(both, 40000);
+  expect_discs(both);
 }
 
 TEST(Pictures, SnapshotRefusesAMissingFrameOrField) {

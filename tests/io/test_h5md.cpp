@@ -10,6 +10,7 @@
 #include "engine/geometry/box.hpp"
 #include "engine/io/h5md.hpp"
 #include "engine/io/hdf5_util.hpp"
+#include "engine/scenes/run_files.hpp"
 
 namespace froth {
 namespace {
@@ -256,6 +257,59 @@ TEST(H5md, FramesMustKeepTheElementsOfTheFirstFrame) {
   reserved.scalar_observables = {{"strain", 0.0}};
   EXPECT_THROW(writer.write_frame(reserved), std::invalid_argument);
   EXPECT_EQ(writer.frame_count(), 1u);
+  fs::remove_all(dir);
+}
+
+bool has_attribute(hid_t file, const std::string& dataset, const char* name) {
+  const hdf5::Dataset d = hdf5::open_dataset(file, dataset);
+  return H5Aexists(d.id(), name) > 0;
+}
+
+// Files written before froth_unit carried H5MD `unit` attributes, which MDAnalysis refuses; a run
+// resumed into one (append) moves every one of them to froth_unit.
+TEST(H5md, AppendingToAFileWithUnitAttributesMovesThemToFrothUnit) {
+  const fs::path dir = fresh_directory("old_units");
+  const std::string path = (dir / trajectory_file_name).string();
+  MovingSystem system;
+  { H5mdWriter(path, MovingSystem::count, radii, species, "v", false).write_frame(system.frame(0, 0)); }
+  const std::vector<std::string> datasets{"particles/all/position/value", "particles/all/position/time",
+                                          "observables/stress/value", "particles/all/radius"};
+  {
+    const hdf5::File file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), "open " + path);
+    for (const std::string& name : datasets) {
+      const hdf5::Dataset d = hdf5::open_dataset(file.id(), name);
+      H5Adelete(d.id(), froth_unit_attribute);
+      hdf5::write_string_attribute(d.id(), "unit", "old");
+    }
+    const hdf5::Group units = hdf5::open_group(file.id(), "h5md/modules/units");
+    H5Adelete(units.id(), "system");
+  }
+  { H5mdWriter(path, MovingSystem::count, radii, species, "v", true).write_frame(system.frame(1, 1)); }
+  const hdf5::File file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + path);
+  for (const std::string& name : datasets) {
+    EXPECT_FALSE(has_attribute(file.id(), name, "unit")) << name;
+    const hdf5::Dataset d = hdf5::open_dataset(file.id(), name);
+    EXPECT_EQ(hdf5::read_string_attribute(d.id(), froth_unit_attribute), "old") << name;
+  }
+  const hdf5::Group units = hdf5::open_group(file.id(), "h5md/modules/units");
+  EXPECT_EQ(hdf5::read_string_attribute(units.id(), "system"), units_system);
+  fs::remove_all(dir);
+}
+
+// A run folder from before the .h5md name: readers find its trajectory.h5, a resumed run renames it.
+TEST(H5md, LegacyTrajectoryNameIsReadAndAdopted) {
+  const fs::path dir = fresh_directory("legacy_name");
+  EXPECT_EQ(existing_trajectory_path(dir.string()), (dir / "trajectory.h5md").string());
+  std::ofstream(dir / "trajectory.h5") << "old";
+  EXPECT_EQ(existing_trajectory_path(dir.string()), (dir / "trajectory.h5").string());
+  adopt_legacy_trajectory(dir.string());
+  EXPECT_FALSE(fs::exists(dir / "trajectory.h5"));
+  EXPECT_TRUE(fs::exists(dir / "trajectory.h5md"));
+  EXPECT_EQ(existing_trajectory_path(dir.string()), (dir / "trajectory.h5md").string());
+  std::ofstream(dir / "trajectory.h5") << "older";  // both present: the current name wins, nothing moves
+  adopt_legacy_trajectory(dir.string());
+  EXPECT_TRUE(fs::exists(dir / "trajectory.h5"));
+  EXPECT_EQ(existing_trajectory_path(dir.string()), (dir / "trajectory.h5md").string());
   fs::remove_all(dir);
 }
 

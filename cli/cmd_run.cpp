@@ -110,7 +110,8 @@ Command add_run_command(CLI::App& parent) {
   Command command;
   command.app = parent.add_subcommand(
       "run",
-      "Run one case and write DIR/result.json (and DIR/trajectory.h5md when output.trajectory_every > 0).\n"
+      "Run one case and write DIR/result.json (and, when output.trajectory_every > 0, the trajectory\n"
+      "DIR/trajectory.h5md with its ParaView sidecar DIR/trajectory.xdmf; docs/outputs.md).\n"
       "The case JSON is resolved against its preset's defaults (see docs/case-reference.md); unknown keys\n"
       "and out-of-range values are refused, naming the JSON path.\n"
       "Scenes: shear (viscosity), squeeze (two bodies pushed together), push (a bubble through a gate).\n"

@@ -45,6 +45,7 @@ struct Runs {
         "output": {"trajectory_every": 30}})";
     const CommandOutput ran = run_froth("run " + case_path.string() + " --out " + dir.string() + " --quiet");
     EXPECT_EQ(ran.code, 0) << ran.text;
+    EXPECT_TRUE(fs::exists(dir / "trajectory.xdmf")) << "a shear run writes the ParaView sidecar";
     const CommandOutput analysed = run_froth("analyze " + dir.string() + " --all --write");
     EXPECT_EQ(analysed.code, 0) << analysed.text;
     return dir;

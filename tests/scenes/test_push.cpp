@@ -113,6 +113,7 @@ TEST(PushScene, FramesAndTrajectoryCoverTheRun) {
   ASSERT_TRUE(result.contains("trajectory"));
   EXPECT_EQ(result["trajectory"]["frames"], frames.size());
   EXPECT_TRUE(std::filesystem::exists(dir / "trajectory.h5md"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "trajectory.xdmf"));
   std::filesystem::remove_all(dir);
 }
 

@@ -65,7 +65,7 @@ TEST(ConfigurationFile, FrothFormat) {
 }
 
 TEST(ConfigurationFile, H5mdLastFrame) {
-  const std::string path = temporary_path("traj.h5");
+  const std::string path = temporary_path("traj.h5md");
   const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   const hid_t particles = H5Gcreate2(file, "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   const hid_t all = H5Gcreate2(particles, "all", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);

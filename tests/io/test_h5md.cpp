@@ -350,7 +350,7 @@ TEST(H5md, SixtyThousandParticlesFitTheSizeBudget) {
   std::vector<double> shifts(n, 0.0);
   std::vector<Mat3> particle_stress(n);
   for (bool with_particle_stress : {false, true}) {
-    const std::string path = (dir / ("trajectory" + std::to_string(with_particle_stress) + ".h5")).string();
+    const std::string path = (dir / ("trajectory" + std::to_string(with_particle_stress) + ".h5md")).string();
     const auto start = std::chrono::steady_clock::now();
     {
       H5mdWriter writer(path, n, std::vector<double>(n, 0.5), std::vector<int>(n, 0), "v", false);

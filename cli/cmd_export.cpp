@@ -84,7 +84,7 @@ Command add_export_command(CLI::App& parent) {
       "Examples:\n"
       "  froth export runs/bubbles --format lammps-dump\n"
       "  ovito runs/bubbles/trajectory.lammpstrj      # or: vmd -lammpstrj runs/bubbles/trajectory.lammpstrj\n"
-      "  paraview runs/bubbles/trajectory.xdmf\n"
+      "  paraview runs/bubbles/trajectory.xdmf          # reader: XDMF Reader (not Xdmf3ReaderS/T)\n"
       "Exit codes: 0 ok, 2 bad input (no trajectory, no frames, open box), 1 write failed.");
   app->add_option("DIR", options->dir, "run folder holding trajectory.h5md (or the file itself)")->required();
   app->add_option("--format", options->format, "lammps-dump or xdmf")

@@ -11,12 +11,7 @@ import sys
 import h5py
 import numpy as np
 
-failures = []
-
-
-def check(condition, message):
-    if not condition:
-        failures.append(message)
+from checks import check, failures, report
 
 
 def close(actual, expected, tolerance, message):
@@ -186,11 +181,7 @@ def main():
         check_observables(f, expected)
         check_every_quantity_has_a_unit(f)
     check_with_mdanalysis(path, expected)
-    for failure in failures:
-        print("FAIL:", failure)
-    if failures:
-        sys.exit(1)
-    print("check_h5md: all checks passed")
+    report("check_h5md")
 
 
 if __name__ == "__main__":

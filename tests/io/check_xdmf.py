@@ -16,12 +16,7 @@ import xml.etree.ElementTree as ElementTree
 import h5py
 import numpy as np
 
-failures = []
-
-
-def check(condition, message):
-    if not condition:
-        failures.append(message)
+from checks import check, failures, report
 
 
 def dims(item):
@@ -132,11 +127,7 @@ def main():
     positions, times, particle_stress = check_document(path, frames, particles)
     if not failures:
         check_with_paraview(path, positions, times, particle_stress)
-    for failure in failures:
-        print("FAIL:", failure)
-    if failures:
-        sys.exit(1)
-    print("check_xdmf: all checks passed")
+    report("check_xdmf")
 
 
 if __name__ == "__main__":

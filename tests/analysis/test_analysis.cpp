@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <random>
 #include <string>
@@ -61,10 +62,10 @@ fs::path scratch(const std::string& name) {
 // arbitrary one for the gas, so the box read back must carry it.
 constexpr double gas_offset = 2.345;
 
-// DIR/trajectory.h5 with frame 0 a perfect FCC lattice (step 0) and frame 1 an ideal gas (step 500).
+// DIR/trajectory.h5md with frame 0 a perfect FCC lattice (step 0) and frame 1 an ideal gas (step 500).
 fs::path write_lattice_and_gas(const std::string& name) {
   const fs::path dir = scratch(name);
-  H5mdWriter writer((dir / "trajectory.h5").string(), particle_count, std::vector<double>(particle_count, radius),
+  H5mdWriter writer((dir / "trajectory.h5md").string(), particle_count, std::vector<double>(particle_count, radius),
                     std::vector<int>(particle_count, 0), "test", false);
   const Positions lattice = fcc_positions();
   const Positions gas = random_positions(7);
@@ -95,7 +96,7 @@ bool python_has(const std::string& modules) {
 }
 
 TEST(TrajectoryAnalysis, ReadsTheFrameAsWritten) {
-  const fs::path file = write_lattice_and_gas("read") / "trajectory.h5";
+  const fs::path file = write_lattice_and_gas("read") / "trajectory.h5md";
   EXPECT_EQ(trajectory_frame_count(file.string()), 2u);
   const TrajectorySnapshot gas = read_trajectory_frame(file.string(), 1);
   EXPECT_EQ(gas.step, 500);
@@ -111,7 +112,7 @@ TEST(TrajectoryAnalysis, ReadsTheFrameAsWritten) {
 }
 
 TEST(TrajectoryAnalysis, FccLatticeIsCrystallineAndGasIsNot) {
-  const fs::path file = write_lattice_and_gas("measures") / "trajectory.h5";
+  const fs::path file = write_lattice_and_gas("measures") / "trajectory.h5md";
   const FrameStructure lattice = analyze_snapshot(read_trajectory_frame(file.string(), 0));
   EXPECT_NEAR(lattice.q6_mean, 0.5745, 5e-4);
   EXPECT_DOUBLE_EQ(lattice.crystalline_fraction, 1.0);
@@ -145,7 +146,12 @@ TEST(AnalyzeCommand, PrintsWritesAndH5pyReadsTheObservables) {
   EXPECT_NE(output.find("0.574"), std::string::npos) << output;
   // Writing again replaces the elements rather than failing on existing ones.
   ASSERT_EQ(run(std::string(FROTH_BINARY) + " analyze " + dir.string() + " --all --write", output), 0) << output;
-  if (!python_has("h5py, numpy")) GTEST_SKIP() << "/usr/bin/python3 lacks h5py: the file check is skipped";
+  // The sidecar is refreshed with the new per-particle fields, so ParaView shows them.
+  std::ifstream sidecar(dir / "trajectory.xdmf");
+  const std::string xdmf((std::istreambuf_iterator<char>(sidecar)), std::istreambuf_iterator<char>());
+  EXPECT_NE(xdmf.find("trajectory.h5md:/observables/g_eta/value"), std::string::npos) << xdmf.substr(0, 2000);
+  EXPECT_NE(xdmf.find("trajectory.h5md:/observables/q6/value"), std::string::npos);
+  ASSERT_TRUE(python_has("h5py, numpy")) << "/usr/bin/python3 lacks h5py or numpy: run scripts/setup.sh";
   const fs::path script = dir / "check.py";
   std::ofstream(script) << R"(import sys, h5py, numpy as np
 f = h5py.File(sys.argv[1], "r")
@@ -157,10 +163,14 @@ assert abs(q6[0] - 0.5745) < 5e-4 and q6[1] < 0.45, q6
 assert list(o["crystalline_fraction"]["value"][()]) [0] == 1.0
 assert o["q6"]["value"].shape == (2, int(sys.argv[2])), o["q6"]["value"].shape
 assert o["g_eta_mean"]["value"].shape == (2,)
+g_eta = o["g_eta"]["value"][()].astype(float)
+assert g_eta.shape == (2, int(sys.argv[2])), g_eta.shape
+assert np.allclose(g_eta.mean(axis=1), o["g_eta_mean"]["value"][()], rtol=1e-6), (g_eta.mean(axis=1), o["g_eta_mean"]["value"][()])
+assert np.allclose(g_eta.std(axis=1), o["g_eta_std"]["value"][()], rtol=1e-5)
 assert f["particles/all/position/value"].shape[0] == 2
 print("ok")
 )";
-  EXPECT_EQ(run("/usr/bin/python3 " + script.string() + " " + (dir / "trajectory.h5").string() + " " +
+  EXPECT_EQ(run("/usr/bin/python3 " + script.string() + " " + (dir / "trajectory.h5md").string() + " " +
                     std::to_string(particle_count), output),
             0)
       << output;
@@ -177,13 +187,13 @@ TEST(AnalyzeCommand, OneFrameAndBadInputExitTwo) {
   EXPECT_NE(output.find("no trajectory file"), std::string::npos) << output;
   // A trajectory opened but never given a frame.
   const fs::path empty = scratch("empty");
-  { H5mdWriter writer((empty / "trajectory.h5").string(), 1, {radius}, {0}, "test", false); }
+  { H5mdWriter writer((empty / "trajectory.h5md").string(), 1, {radius}, {0}, "test", false); }
   EXPECT_EQ(run(std::string(FROTH_BINARY) + " analyze " + empty.string(), output), 2) << output;
   EXPECT_NE(output.find("no frames"), std::string::npos) << output;
 }
 
 TEST(TrajectoryAnalysis, PartialWritesFillTheirFramesAndKeepEarlierOnes) {
-  const fs::path file = write_lattice_and_gas("partial") / "trajectory.h5";
+  const fs::path file = write_lattice_and_gas("partial") / "trajectory.h5md";
   const FrameStructure lattice = analyze_snapshot(read_trajectory_frame(file.string(), 0));
   const FrameStructure gas = analyze_snapshot(read_trajectory_frame(file.string(), 1));
   write_structure_observables(file.string(), {gas});

@@ -146,6 +146,7 @@ Command add_table_command(CLI::App& parent) {
   auto format = std::make_shared<std::string>("md");
   auto tradeoff = std::make_shared<bool>(false);
   auto weighting = std::make_shared<std::string>();
+  auto where = std::make_shared<std::vector<std::string>>();
   Command command;
   command.app = parent.add_subcommand(
       "table",
@@ -164,8 +165,11 @@ Command add_table_command(CLI::App& parent) {
   command.app->add_option("--weighting", *weighting,
                           "none | stderr: how the fit weighs its points (default: the campaign's fit.weighting)")
       ->check(CLI::IsMember({"none", "stderr"}));
+  command.app->add_option("--where", *where,
+                          "only the cases whose resolved key matches, e.g. --where model.preset=corrected --where "
+                          "flow.shear_rate=0.05 (repeatable; the curves are then told apart by what still varies)");
   command.app->add_flag("--tradeoff", *tradeoff, "the fidelity/cost report (needs the campaign's \"reference\" block)");
-  command.run = [db_path, campaign, format, tradeoff, weighting] {
+  command.run = [db_path, campaign, format, tradeoff, weighting, where] {
     try {
       const db::Database database(*db_path, db::OpenMode::read_only);
       const auto campaign_id = db::find_campaign(database, *campaign);
@@ -182,7 +186,8 @@ Command add_table_command(CLI::App& parent) {
       // From the current results, so a campaign still running shows what it has so far.
       sweep::FitSpec fit = sweep::parse_campaign(record->definition).fit;
       if (!weighting->empty()) fit.weighting = *sweep::parse_fit_weighting(*weighting);
-      const auto curves = sweep::build_curves(db::campaign_outcomes(database, *campaign_id), *record->fit_x, fit);
+      const auto curves = sweep::build_curves(
+          sweep::outcomes_where(db::campaign_outcomes(database, *campaign_id), *where), *record->fit_x, fit);
       if (*format == "json")
         std::cout << sweep::figure_json(*campaign, *record->fit_x, curves).dump(2) << "\n";
       else if (*format == "csv")

@@ -5,6 +5,7 @@
 #include <map>
 #include <functional>
 #include <set>
+#include <stdexcept>
 
 #include "sweep/campaign.hpp"
 #include "sweep/fit.hpp"
@@ -140,6 +141,27 @@ db::CurvePoint average_replicas(double x, const std::vector<const db::CaseOutcom
 }
 
 }  // namespace
+
+std::vector<db::CaseOutcome> outcomes_where(std::vector<db::CaseOutcome> outcomes,
+                                            const std::vector<std::string>& conditions) {
+  for (const std::string& condition : conditions) {
+    const auto equals = condition.find('=');
+    if (equals == std::string::npos || equals == 0)
+      throw std::invalid_argument("--where " + condition + ": expected dotted.path=value, e.g. model.preset=corrected");
+    const std::string path = condition.substr(0, equals), text = condition.substr(equals + 1);
+    const Json wanted = Json::accept(text) ? Json::parse(text) : Json(text);
+    const bool known = std::any_of(outcomes.begin(), outcomes.end(),
+                                   [&](const db::CaseOutcome& o) { return find_at_path(o.resolved, path) != nullptr; });
+    if (!known && !outcomes.empty())
+      throw std::invalid_argument("--where " + condition + ": no case has the key " + path +
+                                  " (a dotted path of the resolved case, e.g. model.preset)");
+    std::erase_if(outcomes, [&](const db::CaseOutcome& o) {
+      const Json* value = find_at_path(o.resolved, path);
+      return value == nullptr || *value != wanted;
+    });
+  }
+  return outcomes;
+}
 
 std::vector<std::pair<std::string, Json>> flatten(const Json& value) {
   std::vector<std::pair<std::string, Json>> out;

@@ -16,6 +16,13 @@ namespace froth::sweep {
 std::vector<db::Curve> build_curves(const std::vector<db::CaseOutcome>& outcomes, const std::string& x_path,
                                     const FitSpec& fit);
 
+// The cases whose resolved value at each condition's "dotted.path=value" matches (the value read as JSON,
+// else as a string: model.preset=corrected, flow.shear_rate=0.05), so that curves built from them are
+// labelled only by what still varies. Throws std::invalid_argument for a condition without '=' or a path
+// that no case has.
+std::vector<db::CaseOutcome> outcomes_where(std::vector<db::CaseOutcome> outcomes,
+                                            const std::vector<std::string>& conditions);
+
 // Dotted leaf path -> value (arrays and null are leaves).
 std::vector<std::pair<std::string, Json>> flatten(const Json& value);
 

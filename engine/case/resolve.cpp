@@ -8,6 +8,7 @@
 #include "engine/case/presets.hpp"
 #include "engine/case/schema_reader.hpp"
 #include "engine/core/vec.hpp"
+#include "engine/interactions/lubrication.hpp"
 
 namespace froth {
 namespace {
@@ -306,11 +307,6 @@ void check_coefficient_signs(const Section& m, const Context& c, const std::stri
     }
   }
   schema::require_below(h_cut, limit, m.path("h_cut"), why, Json(h_cut));
-}
-
-// The lever arm each lubrication model carries (physics.md 4): midpoint r/2 or the contact point a.
-std::string own_lever_arm(const std::string& lubrication_model) {
-  return lubrication_model == "full" || lubrication_model == "exact" ? "midpoint" : "contact";
 }
 
 // Erratum switches (physics.md 9): one term of a lubrication model in the other preset's form, so each

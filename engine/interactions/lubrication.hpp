@@ -31,6 +31,15 @@ class LubricationModel {
 // The gap used in coefficients: h floored by h_min (`always`), or only once r <= 2a (`overlap`).
 double floored_gap(double r, double radius, double h_min, const std::string& gap_floor);
 
+// The lever arm a lubrication model carries (physics.md 4): "midpoint" (r/2) for sphere `full` and bubble
+// `exact`, "contact" (a) for the others. `model.lever_arm` may switch it (an erratum switch).
+std::string own_lever_arm(const std::string& model_name);
+
+// The terms a case actually computes, after its erratum switches (physics.md 9).
+std::string lever_arm_of(const Case& c);     // midpoint | contact
+std::string slide_form_of(const Case& c);    // spheres: full | published | lammps
+std::string pump_form_of(const Case& c);     // spheres: full | published | lammps
+
 // The registry: the model a resolved case asks for (kind, lubrication / bubble_squeeze, far field).
 std::unique_ptr<LubricationModel> make_lubrication_model(const Case& c);
 

@@ -51,6 +51,18 @@ double to_form(const std::optional<std::string>& form, double published_over_ful
 
 }  // namespace
 
+std::string own_lever_arm(const std::string& model_name) {
+  return model_name == "full" || model_name == "exact" ? "midpoint" : "contact";
+}
+
+std::string lever_arm_of(const Case& c) {
+  return c.model.lever_arm.value_or(own_lever_arm(c.is_bubble() ? c.model.bubble_squeeze : c.model.lubrication));
+}
+
+std::string slide_form_of(const Case& c) { return c.model.sphere_slide.value_or(c.model.lubrication); }
+
+std::string pump_form_of(const Case& c) { return c.model.sphere_pump.value_or(c.model.lubrication); }
+
 std::unique_ptr<LubricationModel> with_erratum_switches(std::unique_ptr<LubricationModel> model, const Case& c) {
   const ModelSpec& m = c.model;
   if (!m.lever_arm && !m.sphere_slide && !m.sphere_pump) return model;

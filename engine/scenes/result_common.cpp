@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "engine/dynamics/block_kernels.hpp"
+#include "engine/interactions/lubrication.hpp"
 #include "engine/version.hpp"
 
 namespace froth {
@@ -24,26 +25,28 @@ Json assumptions(const Case& c) {
 // The known defects (physics.md 9) of every term this case actually computes, whatever its preset: a
 // `corrected` case that selects `bubble_squeeze: published` carries that model's defects too.
 void bubble_defects(const Case& c, Json& list) {
-  if (c.model.bubble_squeeze == "published") {
+  if (c.model.bubble_squeeze == "published")
     list.push_back("bubble squeeze coefficient twice the exact value (paper Eq. 3.8)");
+  if (lever_arm_of(c) == "contact")
     list.push_back("bubble squeeze drive at the contact-point lever l = a, not r/2: not frame invariant "
                    "(moves eta_r by 1-2 %, physics.md 4)");
-  }
   if (c.model.far_field == "rigid") list.push_back("bubbles carry the rigid-sphere far field (paper's code)");
   if (c.model.gap_floor == "overlap")
     list.push_back("gap floor only once bubbles overlap (paper's code): below h_min the true gap is used");
 }
 
 void sphere_defects(const Case& c, Json& list) {
-  if (c.model.lubrication == "published") {
+  // After the erratum switches: each term as the case computes it.
+  if (slide_form_of(c) == "published")
     list.push_back("slide coefficient a_sh (r/2)^2 applied per velocity at the contact point: 4x too weak at d = 1");
+  if (pump_form_of(c) == "published")
     list.push_back("pump coefficient a quarter of Jeffrey and Onishi's log term (3/160 for 3/40)");
-    list.push_back("contact-point lever l = a, not r/2: the slide drive is not frame invariant");
-  } else if (c.model.lubrication == "lammps") {
+  if (c.model.lubrication == "lammps") {
     list.push_back("stock LAMMPS pump coefficient: a quarter of Jeffrey and Onishi's log term (3/160 for 3/40)");
     list.push_back("stock LAMMPS drops the xi L terms of squeeze and pump");
-    list.push_back("contact-point lever l = a, not r/2: the slide drive is not frame invariant");
   }
+  if (lever_arm_of(c) == "contact")
+    list.push_back("contact-point lever l = a, not r/2: the slide drive is not frame invariant");
   // Lubrication with a gap floor cannot keep sheared spheres apart (physics.md 6). The two-body
   // scenes push on purpose and report their overlaps.
   if (!c.model.repulsion && c.scene == "shear")

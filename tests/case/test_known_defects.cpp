@@ -63,3 +63,14 @@ TEST(KnownDefects, CorrectedCaseWithAPublishedTermListsThatTermsDefects) {
 TEST(KnownDefects, TwoBodySqueezeOfSpheresDoesNotListTheMissingRepulsion) {
   expect_defects(defects("sphere", Json::object(), "squeeze"), {}, "squeeze scene");
 }
+
+TEST(KnownDefects, ErratumSwitchesListWhatTheCaseComputes) {
+  expect_defects(defects("sphere", {{"preset", "published"}, {"sphere_slide", "full"}, {"lever_arm", "midpoint"}}),
+                 {"pump coefficient a quarter", "no contact repulsion"}, "published spheres, slide and lever repaired");
+  expect_defects(defects("sphere", {{"sphere_pump", "published"}}), {"pump coefficient a quarter"},
+                 "corrected spheres, published pump");
+  expect_defects(defects("bubble", {{"preset", "published"}, {"bubble_squeeze", "exact"}, {"lever_arm", "contact"}}),
+                 {"contact-point lever", "rigid-sphere far field", "gap floor only once", "attractive", "only on overlap"},
+                 "published bubbles, exact squeeze at the contact lever");
+  expect_defects(defects("bubble", {{"lever_arm", "contact"}}), {"contact-point lever"}, "corrected bubbles, contact lever");
+}

@@ -117,3 +117,22 @@ TEST(Curves, FormNoneTabulatesPointsWithoutAFit) {
   EXPECT_EQ(curves[0].points.size(), 3u);
   EXPECT_FALSE(curves[0].fit.has_value());
 }
+
+TEST(Curves, WhereKeepsTheCasesWithMatchingKeysAndLabelsByWhatStillVaries) {
+  std::vector<CaseOutcome> outcomes;
+  for (const double phi : {0.1, 0.2}) {
+    outcomes.push_back(outcome("bubble", phi, 0.001, 1, CaseStatus::done, 1 + 2 * phi));
+    outcomes.push_back(outcome("bubble", phi, 0.008, 1, CaseStatus::done, 1 + 3 * phi));
+    outcomes.push_back(outcome("sphere", phi, std::nullopt, 1, CaseStatus::done, 1 + 4 * phi));
+  }
+  EXPECT_EQ(build_curves(outcomes, "particles.phi", {}).size(), 3u);
+  const auto bubbles = build_curves(outcomes_where(outcomes, {"particles.kind=bubble"}), "particles.phi", {});
+  ASSERT_EQ(bubbles.size(), 2u);
+  EXPECT_EQ(bubbles[0].label, "epsilon=0.001");  // the kind no longer varies
+  const auto one = outcomes_where(outcomes, {"particles.kind=bubble", "model.lj.epsilon=0.008"});
+  ASSERT_EQ(one.size(), 2u);
+  EXPECT_EQ(one[0].resolved["model"]["lj"]["epsilon"], 0.008);
+  EXPECT_TRUE(outcomes_where(outcomes, {"particles.kind=drop"}).empty());
+  EXPECT_THROW(outcomes_where(outcomes, {"particles.kind"}), std::invalid_argument);
+  EXPECT_THROW(outcomes_where(outcomes, {"model.prest=corrected"}), std::invalid_argument);
+}

@@ -4,6 +4,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "engine/exit_codes.hpp"
+
 namespace froth::cli {
 
 struct Command {
@@ -19,9 +21,14 @@ Command add_query_command(CLI::App& parent);
 Command add_config_command(CLI::App& parent);
 Command add_analyze_command(CLI::App& parent);
 
-// Exit codes shared by every command.
-inline constexpr int exit_ok = 0;
-inline constexpr int exit_failed = 1;        // the computation ran and failed
-inline constexpr int exit_invalid_input = 2; // bad input: nothing written
+// A validator for options that must be finite and > 0 (a timeout, a memory limit).
+CLI::Validator positive_finite();
+
+// Exit codes shared by every command (engine/exit_codes.hpp).
+using froth::exit_cannot_run;
+using froth::exit_failed;
+using froth::exit_interrupted;
+using froth::exit_invalid_input;
+using froth::exit_ok;
 
 }  // namespace froth::cli

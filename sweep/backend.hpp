@@ -15,6 +15,9 @@ struct Job {
   std::filesystem::path case_file;  // case.json
   std::filesystem::path out_dir;    // result.json, trajectory.h5, log
   int threads = 1;
+  // The token of the case folder's lock, held by the driver: the worker receives it as
+  // FROTH_LOCK_TOKEN and so runs under that lock instead of taking its own (engine/io/file_lock.hpp).
+  std::string lock_token;
 };
 
 struct JobEnd {

@@ -12,12 +12,17 @@
 #include <iostream>
 #include <map>
 #include <sstream>
+#include <thread>
 
 #include "db/store.hpp"
+#include "engine/case/json_file.hpp"
+#include "engine/io/atomic_file.hpp"
+#include "engine/io/file_lock.hpp"
 #include "sweep/backend.hpp"
 #include "sweep/campaign.hpp"
 #include "sweep/curves.hpp"
 #include "sweep/progress.hpp"
+#include "sweep/result_check.hpp"
 
 namespace froth::sweep {
 namespace fs = std::filesystem;
@@ -54,23 +59,6 @@ std::string host_name() {
   return name;
 }
 
-Json read_json_file(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read " + path.string());
-  return Json::parse(in);
-}
-
-// Written next to its destination and renamed: a reader never sees half a file.
-void write_atomically(const fs::path& path, const std::string& text) {
-  const fs::path temporary = path.string() + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::trunc);
-    out << text;
-    if (!out) throw std::runtime_error("cannot write " + temporary.string());
-  }
-  fs::rename(temporary, path);
-}
-
 std::string log_tail(const fs::path& log, std::size_t max_lines = 20, std::size_t max_bytes = 4000) {
   std::ifstream in(log, std::ios::binary);
   if (!in) return "";
@@ -83,6 +71,13 @@ std::string log_tail(const fs::path& log, std::size_t max_lines = 20, std::size_
   for (std::size_t lines = 0; cut > 0 && lines <= max_lines;)
     if (text[--cut] == '\n' && cut + 1 < text.size()) ++lines;
   return cut == 0 ? text : text.substr(cut + 1);
+}
+
+std::string last_line(const std::string& text) {
+  std::size_t end = text.find_last_not_of("\n");
+  if (end == std::string::npos) return "";
+  const std::size_t start = text.rfind('\n', end);
+  return text.substr(start == std::string::npos ? 0 : start + 1, end + 1 - (start == std::string::npos ? 0 : start + 1));
 }
 
 std::string value_text(const Json& value) { return value.is_string() ? value.get<std::string>() : value.dump(); }
@@ -114,15 +109,6 @@ std::string exit_description(const JobEnd& end, const std::optional<double>& tim
   return "signal " + std::to_string(end.signal);
 }
 
-std::optional<Json> readable_result(const fs::path& dir) {
-  try {
-    const Json result = read_json_file(dir / "result.json");
-    if (result.is_object()) return result;
-  } catch (const std::exception&) {
-  }
-  return std::nullopt;
-}
-
 // Anything but "failed" is a finished simulation (the worker's exit code says the same).
 bool succeeded(const Json& result) {
   return result.contains("status") && result["status"].is_string() && result["status"] != "failed";
@@ -143,9 +129,10 @@ std::string format_eta(const Json& result) {
 class SweepRun {
  public:
   SweepRun(const SweepOptions& options, const Campaign& campaign, std::vector<ResolvedCase> cases,
-           std::ostream& out, std::ostream& err)
+           FileLock database_lock, std::ostream& out, std::ostream& err)
       : options_(options), campaign_(campaign), cases_(std::move(cases)), out_(out), err_(err),
-        database_(options.db_path, db::OpenMode::read_write), host_(host_name()),
+        database_lock_(std::move(database_lock)), database_(options.db_path, db::OpenMode::read_write),
+        host_(host_name()),
         tty_(&out == &std::cout && ::isatty(STDOUT_FILENO)) {
     work_dir_ = options.work_dir.value_or(fs::absolute(options.db_path).parent_path() / "froth-work");
     for (std::size_t i = 0; i < cases_.size(); ++i) index_of_[cases_[i].case_id] = i;
@@ -165,13 +152,13 @@ class SweepRun {
     out_ << "froth sweep " << campaign_.name << ": " << cases_.size() << " cases, " << queue.size()
          << " to run on " << shape_.workers << " workers x " << shape_.threads << " threads\n";
     const int code = dispatch_all(*backend, queue);
-    if (code == 130) return code;
+    if (code == exit_interrupted) return code;
     db::record_run_end(database_, campaign_id_);
     store_curves();
     const db::CampaignSummary summary = db::campaign_summaries(database_, campaign_.name).front();
     clear_status();
     out_ << "froth sweep " << campaign_.name << ": " << status_line(summary, db::unix_now(), shape_.workers) << "\n";
-    return summary.failed > 0 ? 1 : 0;
+    return summary.failed > 0 ? exit_cases_failed : exit_ok;
   }
 
  private:
@@ -190,57 +177,120 @@ class SweepRun {
   fs::path case_dir(const std::string& case_id) const { return work_dir_ / case_id; }
 
   // Cases not done: interrupted ones re-queued; results left by a worker the driver did not ingest
-  // (killed in between) are ingested now instead of recomputed.
+  // (killed in between) are ingested when the case is started, instead of recomputed.
   std::deque<std::string> initial_queue() {
     std::deque<std::string> queue;
     for (const db::CaseState& state : db::campaign_case_states(database_, campaign_id_)) {
       if (state.status == db::CaseStatus::done) continue;
       if (state.status == db::CaseStatus::failed && !options_.retry_failed) continue;
-      if (const auto result = readable_result(case_dir(state.case_id));
-          result && succeeded(*result) && result->value("case_id", state.case_id) == state.case_id) {
-        db::ingest_result(database_, state.case_id, *result, result->value("wall_seconds", 0.0));
-        print_finished(state.case_id, "done", format_eta(*result) + " (recovered from " +
-                                                  (case_dir(state.case_id) / "result.json").string() + ")");
-        continue;
-      }
       if (state.status != db::CaseStatus::queued) db::mark_queued(database_, state.case_id);
       queue.push_back(state.case_id);
     }
     return queue;
   }
 
-  void start(Backend& backend, const std::string& case_id) {
+  // Ingests a finished result.json already in the case folder (a driver killed before ingesting it,
+  // or another database's sweep that computed the same case in the shared work folder).
+  bool recover(const std::string& case_id) {
+    const auto result = checked_result(case_id);
+    if (!result || !succeeded(*result)) return false;
+    db::ingest_result(database_, case_id, *result, result->value("wall_seconds", 0.0));
+    print_finished(case_id, "done", format_eta(*result) + " (recovered from " +
+                                        (case_dir(case_id) / "result.json").string() + ")");
+    return true;
+  }
+
+  // DIR/result.json if it exists and passes result_problem(); a file that does not is quarantined
+  // (renamed, with a message) so the case is computed again instead.
+  std::optional<Json> checked_result(const std::string& case_id) {
+    const fs::path file = case_dir(case_id) / "result.json";
+    if (!fs::exists(file)) return std::nullopt;
+    std::string problem;
+    Json result;
+    try {
+      result = read_json_file(file.string());
+      problem = result_problem(result, case_id, cases_[index_of_.at(case_id)].resolved);
+    } catch (const std::exception& error) {
+      problem = error.what();
+    }
+    if (problem.empty()) return result;
+    const fs::path moved = quarantine_result(case_dir(case_id));
+    print_finished(case_id, "quarantined", "result.json rejected (" + problem + "), moved to " + moved.string() +
+                                               "; the case is computed again");
+    return std::nullopt;
+  }
+
+  enum class Start { started, recovered, busy };
+
+  // Takes the case folder's lock (refused while another sweep computes the same case there), then
+  // ingests a result already there or starts a worker, which runs under the driver's lock.
+  Start start(Backend& backend, const std::string& case_id) {
     const ResolvedCase& item = cases_[index_of_.at(case_id)];
     const fs::path dir = case_dir(case_id);
     fs::create_directories(dir);
+    auto lock = FileLock::try_acquire(dir / case_lock_name, "froth sweep " + options_.db_path.string());
+    if (const auto* holder = std::get_if<LockHolder>(&lock)) {
+      if (!told_waiting_[case_id])
+        print_finished(case_id, "waiting", "case folder in use by " + holder->describe() + "; continuing when free");
+      told_waiting_[case_id] = true;
+      return Start::busy;
+    }
+    FileLock& held = case_locks_.insert_or_assign(case_id, std::get<FileLock>(std::move(lock))).first->second;
+    if (recover(case_id)) {
+      case_locks_.erase(case_id);
+      return Start::recovered;
+    }
     fs::remove(dir / "result.json");  // never mistake an earlier attempt's file for this one's
     // The user's case, not the resolved one: the engine rejects derived keys given as input, and
     // resolving it again yields the same case_id (checked against result.json).
-    write_atomically(dir / "case.json", item.expanded.user_case.dump(2) + "\n");
+    write_text_atomically((dir / "case.json").string(), item.expanded.user_case.dump(2) + "\n");
     {
       std::ofstream log(dir / "log", std::ios::app);
       log << "---- froth sweep: attempt " << attempts_[case_id] + 1 << " on " << host_ << "\n";
     }
     db::mark_running(database_, case_id, host_);
     ++attempts_[case_id];
-    backend.start({case_id, dir / "case.json", dir, shape_.threads});
+    backend.start({case_id, dir / "case.json", dir, shape_.threads, held.holder().token});
+    return Start::started;
   }
 
   int dispatch_all(Backend& backend, std::deque<std::string>& queue) {
     InterruptGuard guard;
-    while (!queue.empty() || backend.running() > 0) {
+    std::deque<std::string> waiting;  // case folders another sweep holds
+    while (!queue.empty() || !waiting.empty() || backend.running() > 0) {
       while (!queue.empty() && backend.running() < backend.capacity() && !interrupted) {
-        start(backend, queue.front());
+        const std::string case_id = queue.front();
         queue.pop_front();
+        try {
+          if (start(backend, case_id) == Start::busy) waiting.push_back(case_id);
+        } catch (const std::exception& error) {
+          // The work folder cannot be written (disk full, read-only, ...): no case can run, and none
+          // is to blame. Everything is re-queued for the same command run once the cause is fixed.
+          if (db::case_state(database_, case_id)->status == db::CaseStatus::running) --attempts_[case_id];
+          db::mark_queued(database_, case_id);
+          for (const std::string& running_id : backend.stop_all()) db::mark_queued(database_, running_id);
+          case_locks_.clear();
+          clear_status();
+          err_ << "froth sweep: cannot run: " << error.what()
+               << "\nNo case was recorded as failed; fix the cause and run the same command again.\n";
+          return exit_cannot_run;
+        }
       }
       show_status();
-      for (const JobEnd& end : backend.wait(std::chrono::milliseconds(250)))
+      if (backend.running() == 0 && queue.empty() && !waiting.empty())
+        std::this_thread::sleep_for(std::chrono::milliseconds(500));
+      for (const JobEnd& end : backend.wait(std::chrono::milliseconds(250))) {
         if (!conclude(end)) queue.push_back(end.case_id);
+        case_locks_.erase(end.case_id);  // after ingesting: the next holder sees the final folder
+      }
+      queue.insert(queue.end(), waiting.begin(), waiting.end());
+      waiting.clear();
       if (interrupted) {
         for (const std::string& case_id : backend.stop_all()) db::mark_queued(database_, case_id);
+        case_locks_.clear();
         clear_status();
         err_ << "froth sweep: interrupted; running cases re-queued. Run the same command to resume.\n";
-        return 130;
+        return exit_interrupted;
       }
     }
     return 0;
@@ -250,13 +300,8 @@ class SweepRun {
   bool conclude(const JobEnd& end) {
     const fs::path dir = case_dir(end.case_id);
     const std::string how = exit_description(end, options_.case_timeout_seconds);
-    const auto result = readable_result(dir);
-    const bool physics_outcome = end.exit_code && (*end.exit_code == 0 || *end.exit_code == 1) && result &&
-                                 result->contains("status");
-    if (physics_outcome && result->value("case_id", end.case_id) != end.case_id) {
-      fail(end, how, "result.json names case_id " + result->value("case_id", "") + ", not " + end.case_id);
-      return true;
-    }
+    const auto result = checked_result(end.case_id);
+    const bool physics_outcome = end.exit_code && (*end.exit_code == 0 || *end.exit_code == 1) && result;
     if (physics_outcome && succeeded(*result) && *end.exit_code == 0) {
       db::ingest_result(database_, end.case_id, *result, end.wall_seconds);
       print_finished(end.case_id, "done", format_eta(*result) + " (" + format_duration(end.wall_seconds) + ")");
@@ -270,19 +315,26 @@ class SweepRun {
       print_finished(end.case_id, "failed", result->value("reason", std::string("(no reason given)")));
       return true;
     }
-    if (end.exit_code == 2) {
+    if (end.exit_code == exit_invalid_input) {
       fail(end, how, "the worker rejected the case as invalid input");
       return true;
     }
-    const std::string what = end.exit_code && (*end.exit_code == 0 || *end.exit_code == 1)
-                                 ? how + " without a readable result.json"
-                                 : how;
+    std::string what = end.exit_code && (*end.exit_code == 0 || *end.exit_code == 1)
+                           ? how + " without a readable, valid result.json"
+                           : how;
+    // Exit 3: the worker's environment (a write failed, not enough memory, the folder locked) - not the
+    // case's fault, so retried like a crash and recorded, if it persists, with the worker's own words.
+    if (end.exit_code == exit_cannot_run) what = "could not run (" + how + "): " + last_line(log_tail(dir / "log"));
     if (attempts_[end.case_id] <= options_.retries) {
       db::mark_queued(database_, end.case_id, "attempt " + std::to_string(attempts_[end.case_id]) + ": " + what, how);
       print_finished(end.case_id, "retry", what);
       return false;
     }
-    fail(end, how, "worker crashed (" + what + ") on all " + std::to_string(attempts_[end.case_id]) + " attempts");
+    const std::string attempts = std::to_string(attempts_[end.case_id]);
+    if (end.exit_code == exit_cannot_run)
+      fail(end, how, "the worker " + what + " (on all " + attempts + " attempts)");
+    else
+      fail(end, how, "worker crashed (" + what + ") on all " + attempts + " attempts");
     return true;
   }
 
@@ -326,7 +378,10 @@ class SweepRun {
   std::vector<ResolvedCase> cases_;
   std::ostream& out_;
   std::ostream& err_;
+  FileLock database_lock_;  // before database_: held while the database is open
   db::Database database_;
+  std::map<std::string, FileLock> case_locks_;  // the case folders this run is computing
+  std::map<std::string, bool> told_waiting_;
   std::string host_;
   bool tty_;
   fs::path work_dir_;
@@ -359,6 +414,25 @@ void print_dry_run(const SweepOptions& options, const Campaign& campaign, const 
 
 }  // namespace
 
+fs::path database_lock_path(const fs::path& db_path) { return db_path.string() + ".lock"; }
+
+namespace {
+
+// One driver per database: a second one would compute every case again (and both would record them).
+std::optional<FileLock> take_database_lock(const SweepOptions& options, std::ostream& err) {
+  const fs::path lock_path = database_lock_path(options.db_path);
+  if (lock_path.has_parent_path()) fs::create_directories(lock_path.parent_path());
+  auto lock = FileLock::try_acquire(lock_path, "froth sweep " + options.campaign_file.string());
+  if (auto* held = std::get_if<FileLock>(&lock)) return std::move(*held);
+  const auto& holder = std::get<LockHolder>(lock);
+  err << "froth sweep: the database " << options.db_path.string() << " is in use by another froth sweep: "
+      << holder.describe() << ".\nWait for it to finish (froth status shows its progress) or stop it; a lock "
+      << "left by a process that died is taken over automatically (lock file " << lock_path.string() << ").\n";
+  return std::nullopt;
+}
+
+}  // namespace
+
 int available_cores() {
   cpu_set_t set;
   if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
@@ -386,28 +460,36 @@ int run_sweep(const SweepOptions& options, const CaseResolver& resolver, std::os
   Campaign campaign;
   std::vector<ResolvedCase> cases;
   try {
-    campaign = parse_campaign(read_json_file(options.campaign_file));
+    campaign = parse_campaign(read_json_file(options.campaign_file.string()));
     cases = expand_and_resolve(campaign, resolver);
   } catch (const CampaignError& error) {
     err << "froth sweep: invalid campaign " << options.campaign_file.string() << ":\n" << error.what() << "\n";
-    return 2;
+    return exit_invalid_input;
   } catch (const std::exception& error) {
     err << "froth sweep: cannot read campaign " << options.campaign_file.string() << ": " << error.what() << "\n";
-    return 2;
+    return exit_invalid_input;
   }
   if (options.retries < 0 || (options.workers && *options.workers < 1) || (options.threads && *options.threads < 1)) {
     err << "froth sweep: --workers and --threads must be >= 1, --retries >= 0\n";
-    return 2;
+    return exit_invalid_input;
+  }
+  if (options.dry_run) {
+    try {
+      print_dry_run(options, campaign, cases, out);
+      return exit_ok;
+    } catch (const std::exception& error) {
+      err << "froth sweep: " << error.what() << "\n";
+      return exit_cannot_run;
+    }
   }
   try {
-    if (options.dry_run) {
-      print_dry_run(options, campaign, cases, out);
-      return 0;
-    }
-    return SweepRun(options, campaign, std::move(cases), out, err).run();
+    std::optional<FileLock> lock = take_database_lock(options, err);
+    if (!lock) return exit_cannot_run;
+    return SweepRun(options, campaign, std::move(cases), std::move(*lock), out, err).run();
   } catch (const std::exception& error) {
-    err << "froth sweep: " << error.what() << "\n";
-    return 1;
+    // Nothing about the cases: the database or the work folder cannot be used.
+    err << "froth sweep: cannot run: " << error.what() << "\n";
+    return exit_cannot_run;
   }
 }
 

@@ -5,9 +5,17 @@
 #include <iosfwd>
 #include <optional>
 
+#include "engine/exit_codes.hpp"
 #include "sweep/resolver.hpp"
 
 namespace froth::sweep {
+
+inline constexpr int exit_cases_failed = exit_failed;
+
+// The lock file beside a database, held by the driver for its run (engine/io/file_lock.hpp).
+std::filesystem::path database_lock_path(const std::filesystem::path& db_path);
+// The lock file in each case folder, held by whoever computes the case.
+inline constexpr const char* case_lock_name = "froth.lock";
 
 struct SweepOptions {
   std::filesystem::path campaign_file;
@@ -29,8 +37,9 @@ struct WorkerShape {
 // Fills the machine without oversubscribing (workers * threads <= cores) for `cases` to run.
 WorkerShape choose_worker_shape(std::optional<int> workers, std::optional<int> threads, int cores, int cases);
 
-// The process exit code: 0 all cases done, 1 some failed, 2 invalid input (database untouched),
-// 130 interrupted (the same command resumes).
+// The process exit code (engine/exit_codes.hpp): 0 all cases done; 1 some cases failed; 2 invalid input
+// (database untouched); 3 the sweep could not run (database in use by another sweep, not a froth
+// database, a write failed); 130 interrupted (the same command resumes).
 int run_sweep(const SweepOptions& options, const CaseResolver& resolver, std::ostream& out, std::ostream& err);
 
 // Cores this process may use.

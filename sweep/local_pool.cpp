@@ -43,6 +43,7 @@ class LocalPool final : public Backend {
     for (std::string& arg : args) argv.push_back(arg.data());
     argv.push_back(nullptr);
     const std::string threads = std::to_string(job.threads);
+    const std::string lock_token = job.lock_token;
     const std::string log = (job.out_dir / "log").string();
     const int log_fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
     if (log_fd < 0) throw std::runtime_error("cannot open " + log + ": " + std::strerror(errno));
@@ -61,6 +62,10 @@ class LocalPool final : public Backend {
       const int null_fd = ::open("/dev/null", O_RDONLY);
       if (null_fd >= 0) ::dup2(null_fd, STDIN_FILENO);
       ::setenv("OMP_NUM_THREADS", threads.c_str(), 1);
+      if (lock_token.empty())
+        ::unsetenv("FROTH_LOCK_TOKEN");
+      else
+        ::setenv("FROTH_LOCK_TOKEN", lock_token.c_str(), 1);
       ::execv(worker.c_str(), argv.data());
       const char message[] = "froth sweep: cannot execute the worker\n";
       [[maybe_unused]] const auto ignored = ::write(STDERR_FILENO, message, sizeof message - 1);

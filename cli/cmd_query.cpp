@@ -22,13 +22,12 @@ Command add_query_command(CLI::App& parent) {
   command.run = [db_path, sql, format] {
     try {
       const db::Database database(*db_path, db::OpenMode::read_only);
-      const db::QueryResult result = db::run_read_only_query(database, *sql);
-      if (*format == "json")
-        std::cout << sweep::query_json(result);
-      else if (*format == "csv")
-        std::cout << sweep::format_csv(sweep::query_table(result, ""));
-      else
-        std::cout << sweep::format_aligned(sweep::query_table(result, "NULL"));
+      using Format = sweep::QueryWriter::Format;
+      sweep::QueryWriter writer(std::cout, *format == "json" ? Format::json : *format == "csv" ? Format::csv : Format::table);
+      db::stream_read_only_query(
+          database, *sql, [&writer](const std::vector<std::string>& names) { writer.columns(names); },
+          [&writer](const std::vector<db::Cell>& cells) { writer.row(cells); });
+      writer.finish();
       return exit_ok;
     } catch (const db::WriteRefused& error) {
       std::cerr << "froth query: refused: " << error.what() << " (use sqlite3 for maintenance)\n";

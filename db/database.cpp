@@ -128,6 +128,7 @@ Database::Database(const std::filesystem::path& path, OpenMode mode) : mode_(mod
       execute("PRAGMA query_only = 1");
       if (schema_version() == 0) throw DbError(path.string() + " is not a froth database");
     } else {
+      refuse_foreign_database(path);
       execute("PRAGMA journal_mode = WAL");
       execute("PRAGMA synchronous = NORMAL");
       execute("PRAGMA foreign_keys = ON");
@@ -140,6 +141,18 @@ Database::Database(const std::filesystem::path& path, OpenMode mode) : mode_(mod
 }
 
 Database::~Database() { sqlite3_close(connection_); }
+
+// Another program's SQLite file is not extended with froth's tables: only an empty file or a froth
+// database is opened for writing. (Reading the schema also rejects a file that is not SQLite at all.)
+void Database::refuse_foreign_database(const std::filesystem::path& path) const {
+  if (schema_version() > 0) return;
+  auto tables = prepare("SELECT name FROM sqlite_master WHERE type IN ('table', 'view') ORDER BY name LIMIT 4");
+  std::string names;
+  while (tables.step()) names += (names.empty() ? "" : ", ") + tables.text(0);
+  if (!names.empty())
+    throw DbError(path.string() + " is not a froth database (it holds other tables: " + names +
+                  "); froth adds its tables only to a new or empty file");
+}
 
 void Database::execute(const std::string& sql) const {
   char* message = nullptr;

@@ -81,6 +81,7 @@ class Database {
 
  private:
   void migrate();
+  void refuse_foreign_database(const std::filesystem::path& path) const;
   sqlite3* connection_ = nullptr;
   OpenMode mode_;
 };

@@ -435,18 +435,28 @@ WHERE campaign_id = ? AND curve_index = ? ORDER BY x)sql");
   return curves;
 }
 
-QueryResult run_read_only_query(const Database& database, const std::string& sql) {
+void stream_read_only_query(const Database& database, const std::string& sql,
+                            const std::function<void(const std::vector<std::string>&)>& on_columns,
+                            const std::function<void(const std::vector<Cell>&)>& on_row) {
   Statement statement = database.prepare(sql);
   if (!statement.readonly())
     throw WriteRefused("froth query is read-only: this statement would modify the database");
-  QueryResult result;
-  for (int column = 0; column < statement.column_count(); ++column)
-    result.columns.push_back(statement.column_name(column));
+  std::vector<std::string> columns;
+  for (int column = 0; column < statement.column_count(); ++column) columns.push_back(statement.column_name(column));
+  on_columns(columns);
+  std::vector<Cell> row;
   while (statement.step()) {
-    std::vector<Cell> row;
+    row.clear();
     for (int column = 0; column < statement.column_count(); ++column) row.push_back(statement.cell(column));
-    result.rows.push_back(std::move(row));
+    on_row(row);
   }
+}
+
+QueryResult run_read_only_query(const Database& database, const std::string& sql) {
+  QueryResult result;
+  stream_read_only_query(
+      database, sql, [&result](const std::vector<std::string>& columns) { result.columns = columns; },
+      [&result](const std::vector<Cell>& row) { result.rows.push_back(row); });
   return result;
 }
 

@@ -2,6 +2,7 @@
 // The typed face of the results database: every statement froth runs against it is in db/store.cpp.
 // The sweep driver is the only writer; each state change is one transaction, so a driver killed at
 // any moment leaves every finished result recorded exactly once.
+#include <functional>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -117,7 +118,13 @@ class WriteRefused : public DbError {
  public:
   using DbError::DbError;
 };
-// Runs one statement that must be read-only (throws WriteRefused otherwise; nothing is executed).
+// Runs one statement that must be read-only (throws WriteRefused otherwise; nothing is executed),
+// row by row: `on_columns` once, then `on_row` for each row as SQLite yields it, so an answer of any
+// size is never held in memory (froth query).
+void stream_read_only_query(const Database& database, const std::string& sql,
+                            const std::function<void(const std::vector<std::string>&)>& on_columns,
+                            const std::function<void(const std::vector<Cell>&)>& on_row);
+// The same, collected (small answers only).
 QueryResult run_read_only_query(const Database& database, const std::string& sql);
 
 }  // namespace froth::db

@@ -1,6 +1,7 @@
 #include "sweep/campaign.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <map>
 #include <set>
 #include <sstream>
@@ -143,6 +144,33 @@ void check_reference_fits(const Campaign& campaign, const std::vector<ResolvedCa
   }
 }
 
+// Campaign names become file, Slurm script and job names: no separators, spaces or leading dots.
+void check_campaign_name(const std::string& name) {
+  const auto allowed = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.'; };
+  const bool ok = name.size() <= 100 && std::isalnum(static_cast<unsigned char>(name.front())) &&
+                  std::all_of(name.begin(), name.end(), allowed);
+  if (!ok)
+    throw CampaignError("name", "must be 1 to 100 letters, digits, '-', '_' or '.', starting with a letter or digit "
+                                "(it names files and cluster jobs) (got " + Json(name).dump() + ")");
+}
+
+// Before anything is allocated: the expansion's size, counted without overflow.
+void check_case_count(const Campaign& campaign) {
+  std::int64_t total = 0;
+  for (std::size_t index = 0; index < campaign.sweeps.size(); ++index) {
+    std::int64_t product = campaign.replicas;
+    for (const auto& axis : campaign.sweeps[index]) {
+      product *= static_cast<std::int64_t>(axis.values.size());
+      if (product > max_campaign_cases) break;
+    }
+    total += product;
+    if (total > max_campaign_cases)
+      throw CampaignError(index == 0 ? "sweeps" : "sweeps[" + std::to_string(index) + "]",
+                          "the campaign expands to more than " + std::to_string(max_campaign_cases) +
+                              " cases (values per axis multiply, times replicas); split it into several campaigns");
+  }
+}
+
 }  // namespace
 
 const Json* find_at_path(const Json& root, const std::string& dotted) {
@@ -174,6 +202,7 @@ Campaign parse_campaign(const Json& definition) {
       definition["name"].get<std::string>().empty())
     throw CampaignError("name", "required: a non-empty string naming the campaign");
   campaign.name = definition["name"];
+  check_campaign_name(campaign.name);
   if (definition.contains("description")) {
     if (!definition["description"].is_string()) throw CampaignError("description", "must be a string");
     campaign.description = definition["description"];
@@ -192,9 +221,11 @@ Campaign parse_campaign(const Json& definition) {
   }
   if (definition.contains("replicas")) {
     const Json& replicas = definition["replicas"];
-    if (!replicas.is_number_integer() || replicas.get<int>() < 1)
-      throw CampaignError("replicas", "must be an integer >= 1");
-    campaign.replicas = replicas;
+    if (!replicas.is_number_integer() || replicas.get<std::int64_t>() < 1 ||
+        replicas.get<std::int64_t>() > max_campaign_cases)
+      throw CampaignError("replicas", "must be an integer in [1, " + std::to_string(max_campaign_cases) +
+                                          "] (got " + replicas.dump() + ")");
+    campaign.replicas = replicas.get<int>();
   }
   if (definition.contains("fit")) {
     const Json& fit = definition["fit"];
@@ -206,6 +237,7 @@ Campaign parse_campaign(const Json& definition) {
     campaign.fit_x = fit["x"];
   }
   if (definition.contains("reference")) campaign.reference = parse_reference(definition["reference"], campaign.sweeps);
+  check_case_count(campaign);
   return campaign;
 }
 
@@ -252,6 +284,20 @@ std::string campaign_path_of(const ExpandedCase& expanded, const Campaign& campa
   return path;
 }
 
+namespace {
+
+// fit.x must name a number of the cases (as the curves read it, sweep/curves.cpp), else the fit
+// table would be empty without a word.
+void check_fit_path(const std::string& path, const std::vector<ResolvedCase>& cases) {
+  for (const ResolvedCase& c : cases)
+    for (const Json* value : {find_at_path(c.resolved, path), find_at_path(c.expanded.user_case, path)})
+      if (value && value->is_number()) return;
+  throw CampaignError("fit.x", "names no number of any case (got \"" + path +
+                                   "\"); give the dotted path of a swept or resolved number, e.g. \"particles.phi\"");
+}
+
+}  // namespace
+
 std::vector<ResolvedCase> expand_and_resolve(const Campaign& campaign, const CaseResolver& resolver) {
   std::vector<ResolvedCase> resolved_cases;
   // One line per distinct (path, reason), naming the first case that hit it and how many did.
@@ -296,6 +342,7 @@ std::vector<ResolvedCase> expand_and_resolve(const Campaign& campaign, const Cas
     throw CampaignError("", all);
   }
   if (campaign.reference) check_reference_fits(campaign, resolved_cases);
+  if (campaign.fit_x) check_fit_path(*campaign.fit_x, resolved_cases);
   return resolved_cases;
 }
 

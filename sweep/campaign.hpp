@@ -1,6 +1,7 @@
 #pragma once
 // A campaign: a base case, sweeps (Cartesian products over dotted paths, united), replicas, a fit.
 // docs/campaigns.md is the user's reference.
+#include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -36,12 +37,15 @@ struct ReferenceSpec {
   int sweeps = 0;                   // the first this-many sweep entries are the reference entries
 };
 
+// A campaign expands to at most this many cases (replicas included); checked before expanding.
+inline constexpr std::int64_t max_campaign_cases = 100000;
+
 struct Campaign {
   std::string name;
   std::string description;
   Json base = Json::object();
   std::vector<std::vector<SweepAxis>> sweeps;  // each: a Cartesian product of its axes
-  int replicas = 1;
+  int replicas = 1;  // in [1, max_campaign_cases]
   std::optional<std::string> fit_x;  // dotted path of the fit's abscissa
   std::optional<ReferenceSpec> reference;
   Json definition;                   // as given

@@ -119,6 +119,90 @@ TextTable query_table(const db::QueryResult& result, const std::string& null_tex
   return table;
 }
 
+namespace {
+
+Json cell_json(const db::Cell& cell) {
+  if (cell.text && cell.is_number) {
+    try {
+      return Json::parse(*cell.text);
+    } catch (const Json::exception&) {
+      return *cell.text;
+    }
+  }
+  return cell.text ? Json(*cell.text) : Json();
+}
+
+}  // namespace
+
+QueryWriter::QueryWriter(std::ostream& out, Format format, std::size_t aligned_rows)
+    : out_(out), format_(format), aligned_rows_(aligned_rows) {}
+
+void QueryWriter::columns(const std::vector<std::string>& names) {
+  columns_ = names;
+  if (format_ == Format::csv) {
+    out_ << format_csv({names, {}});
+  } else if (format_ == Format::table) {
+    held_.header = names;
+  }
+}
+
+void QueryWriter::row(const std::vector<db::Cell>& cells) {
+  if (format_ == Format::json) {
+    Json object = Json::object();
+    for (std::size_t c = 0; c < cells.size(); ++c) object[columns_[c]] = cell_json(cells[c]);
+    // As `rows.dump(2)` would print it, one row at a time.
+    std::string text = object.dump(2);
+    std::string indented = "  ";
+    for (const char ch : text) {
+      indented += ch;
+      if (ch == '\n') indented += "  ";
+    }
+    out_ << (rows_ == 0 ? "[\n" : ",\n") << indented;
+  } else {
+    std::vector<std::string> texts;
+    for (const db::Cell& cell : cells) texts.push_back(cell.text.value_or(format_ == Format::csv ? "" : "NULL"));
+    if (format_ == Format::csv) {
+      TextTable line{{}, {texts}};
+      std::string text = format_csv(line);
+      out_ << text.substr(text.find('\n') + 1);
+    } else if (widths_.empty()) {
+      held_.rows.push_back(std::move(texts));
+      if (held_.rows.size() >= aligned_rows_) flush_held();
+    } else {
+      print_aligned(texts);
+    }
+  }
+  ++rows_;
+  if (rows_ % 1024 == 0) out_.flush();
+}
+
+void QueryWriter::finish() {
+  if (format_ == Format::json) out_ << (rows_ == 0 ? "[]\n" : "\n]\n");
+  if (format_ == Format::table && widths_.empty()) flush_held();
+  out_.flush();
+}
+
+void QueryWriter::flush_held() {
+  widths_ = column_widths(held_);
+  if (widths_.empty()) widths_.push_back(0);  // no columns: nothing to align, but the header is printed
+  print_aligned(held_.header);
+  std::vector<std::string> rule;
+  for (std::size_t c = 0; c < held_.header.size(); ++c) rule.push_back(std::string(widths_[c], '-'));
+  print_aligned(rule);
+  for (const auto& cells : held_.rows) print_aligned(cells);
+  held_.rows.clear();
+}
+
+void QueryWriter::print_aligned(const std::vector<std::string>& cells) {
+  const std::size_t count = held_.header.size();
+  for (std::size_t c = 0; c < count; ++c) {
+    const std::string cell = c < cells.size() ? cells[c] : std::string();
+    if (c > 0) out_ << "  ";
+    out_ << (c + 1 < count ? pad(cell, widths_[c]) : cell);
+  }
+  out_ << "\n";
+}
+
 std::string query_json(const db::QueryResult& result) {
   Json rows = Json::array();
   for (const auto& row : result.rows) {

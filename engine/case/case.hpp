@@ -81,6 +81,10 @@ struct FlowSpec {
   double viscosity = 1.0;
 };
 
+// A run by strain is at most this many steps (strain / (shear_rate dt)): far beyond any feasible run,
+// far below where the 64-bit step counter would overflow.
+inline constexpr std::int64_t max_run_steps = 1'000'000'000'000;
+
 struct RunSpec {
   double dt = 0.001;
   double strain = 1.0;

@@ -363,6 +363,19 @@ Json resolve_flow(const Section& f, const Context& c) {
   return {{"shear_rate", shear_rate}, {"viscosity", schema::positive(f.value_or("viscosity", d["viscosity"]), f.path("viscosity"))}};
 }
 
+// A run by strain takes strain / (shear_rate dt) steps; counted in 64 bits, so more than
+// max_run_steps is refused before it could overflow (it would run 0 steps and blame steady_from).
+void check_step_count(const Json& resolved, const Section& top) {
+  const Json& run = resolved["run"];
+  if (!run.contains("strain")) return;
+  const double steps = run["strain"].get<double>() / (resolved["flow"]["shear_rate"].get<double>() * run["dt"].get<double>());
+  if (!(steps <= static_cast<double>(max_run_steps))) {
+    const std::string path = top.has("run") ? "run.dt" : "run";
+    schema::fail(path, "run.strain / (flow.shear_rate run.dt) must be at most " + schema::approximate(static_cast<double>(max_run_steps)) +
+                           " steps (got " + schema::approximate(steps) + ")");
+  }
+}
+
 Json resolve_run(const Section& r, const Context& c) {
   const Json& d = c.defaults["run"];
   Json out;
@@ -486,6 +499,7 @@ Json resolve_case(const Json& user_case) {
                                         {"dt", "strain", "integrator", "sample_every", "steady_from", "block_strain",
                                          "density", "max_overlap_distance"}),
                                 c);
+  check_step_count(resolved, top);
   resolved["solver"] = resolve_solver(Section(section_value(top, "solver"), "solver", {"tolerance", "max_iterations"}), c);
   resolved["output"] = resolve_output(
       Section(section_value(top, "output"), "output", {"trajectory_every", "checkpoint_every"}), c);

@@ -35,7 +35,8 @@ std::int64_t integer(const Json& value, const std::string& path, std::int64_t mi
   const std::string range = "must be an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
   if (value.is_number_unsigned()) {
     const auto u = value.get<std::uint64_t>();
-    if (u > static_cast<std::uint64_t>(max)) fail(path, range, value);
+    // JSON reads 0 and every other non-negative integer as unsigned: min applies here too.
+    if (u > static_cast<std::uint64_t>(max) || static_cast<std::int64_t>(u) < min) fail(path, range, value);
     return static_cast<std::int64_t>(u);
   }
   if (value.is_number_integer()) {

@@ -62,6 +62,12 @@ struct InitialConfiguration {
   double mean_q6 = 0;           // NaN when the box is too small to measure it (edge <= 3 d)
   double crystalline_fraction = 0;  // likewise
   double setup_seconds = 0;     // wall time of the build; not stored in files (they stay reproducible)
+  // Set for files of a configuration cache: the configuration_cache_key the file answers; the cache
+  // uses a file only if this key and its content checksum match (engine/scenes/initial_positions.cpp).
+  std::string cache_key;
+  // Read from the file: whether it carried a content checksum (files written before it did not) -
+  // a file whose checksum does not match is refused on reading.
+  bool checksum_verified = false;
 };
 
 // Throws std::invalid_argument for bad requests (naming the offending value and the limit) and
@@ -74,7 +80,9 @@ InitialConfiguration build_configuration(const ConfigurationRequest& request);
 // `min_centre_distance`, `mean_displacement_diameters`, `randomise_sweeps`, `acceptance`,
 // `minimiser_iterations`, `mean_q6`, `crystalline_fraction`. Written to a temporary name in the same
 // folder and renamed, so readers never see half a file; no timestamps, so equal configurations give
-// equal bytes. Throws std::runtime_error on I/O failure.
+// equal bytes. Also `content_checksum` (FNV-1a of positions, box and the parameters, verified by
+// read_initial_configuration: a flipped bit is refused) and, for cache files, `cache_key`.
+// Throws std::runtime_error on I/O failure.
 void write_initial_configuration(const std::string& path, const InitialConfiguration& configuration);
 InitialConfiguration read_initial_configuration(const std::string& path);
 

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -110,6 +111,28 @@ std::string read_string(hid_t file, const char* name) {
   return value;
 }
 
+// Everything a reader uses, in a fixed byte order: a changed bit anywhere changes it.
+std::string content_checksum(const InitialConfiguration& c) {
+  std::uint64_t hash = 14695981039346656037ull;
+  auto add = [&hash](const void* data, std::size_t size) {
+    const auto* bytes = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < size; ++i) hash = (hash ^ bytes[i]) * 1099511628211ull;
+  };
+  for (const auto& x : c.positions) {
+    const double xyz[3] = {x.x(), x.y(), x.z()};
+    add(xyz, sizeof xyz);
+  }
+  const double numbers[6] = {c.box_lengths.x(), c.box_lengths.y(), c.box_lengths.z(), c.radius, c.phi,
+                             c.min_centre_distance};
+  add(numbers, sizeof numbers);
+  const std::int64_t integers[3] = {static_cast<std::int64_t>(c.seed), c.base_count, c.replicate};
+  add(integers, sizeof integers);
+  add(c.cache_key.data(), c.cache_key.size());
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
+  return text;
+}
+
 void write_file(const std::string& path, const InitialConfiguration& c) {
   // Every object's creation time would otherwise be stored: keep the bytes a function of the content.
   Handle file_creation(H5Pcreate(H5P_FILE_CREATE), H5Pclose, "property list");
@@ -164,6 +187,8 @@ void write_file(const std::string& path, const InitialConfiguration& c) {
   write_int(f, "minimiser_iterations", c.minimiser_iterations);
   write_double(f, "mean_q6", c.mean_q6);
   write_double(f, "crystalline_fraction", c.crystalline_fraction);
+  if (!c.cache_key.empty()) write_string(f, "cache_key", c.cache_key);
+  write_string(f, "content_checksum", content_checksum(c));
   check(H5Fflush(f, H5F_SCOPE_GLOBAL), "cannot flush " + path);
 }
 
@@ -230,6 +255,12 @@ InitialConfiguration read_initial_configuration(const std::string& path) {
   c.mean_q6 = read_double(f, "mean_q6");
   c.crystalline_fraction = read_double(f, "crystalline_fraction");
   c.setup_seconds = 0;
+  if (H5Aexists(f, "cache_key") > 0) c.cache_key = read_string(f, "cache_key");
+  if (H5Aexists(f, "content_checksum") > 0) {
+    if (read_string(f, "content_checksum") != content_checksum(c))
+      throw std::runtime_error("configuration file: " + path + " is corrupt (its content checksum does not match)");
+    c.checksum_verified = true;
+  }
   return c;
 }
 

@@ -15,7 +15,7 @@ namespace froth {
 namespace {
 
 [[noreturn]] void throw_errno(const std::string& what, const std::string& path) {
-  throw std::runtime_error(what + " '" + path + "': " + std::strerror(errno));
+  throw IoError(what + " '" + path + "': " + std::strerror(errno));
 }
 
 class FileDescriptor {
@@ -65,10 +65,10 @@ void write_file_atomically(const std::string& path, const std::function<void(con
 void write_text_atomically(const std::string& path, const std::string& text) {
   write_file_atomically(path, [&text](const std::string& temporary) {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot create '" + temporary + "'");
+    if (!out) throw IoError("cannot create '" + temporary + "': " + std::strerror(errno));
     out.write(text.data(), static_cast<std::streamsize>(text.size()));
     out.close();
-    if (!out) throw std::runtime_error("cannot write '" + temporary + "'");
+    if (!out) throw IoError("cannot write '" + temporary + "': " + std::strerror(errno));
   });
 }
 

@@ -3,9 +3,17 @@
 // rename it over the target (atomic on POSIX within one file system), fsync the directory so the
 // rename itself survives a power cut. A crash at any point leaves either the old or the new file.
 #include <functional>
+#include <stdexcept>
 #include <string>
 
 namespace froth {
+
+// A read or write of a file failed (disk full, read-only, I/O error): the environment's fault, never
+// the case's. `froth run` reports it with exit 3 (engine/exit_codes.hpp) instead of a physics failure.
+class IoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 // The temporary a write of `path` goes through ("<path>.partial"); a crash may leave it behind, and
 // the next write of the same path simply replaces it.

@@ -7,6 +7,8 @@
 #include <string>
 #include <utility>
 
+#include "engine/io/atomic_file.hpp"
+
 namespace froth::hdf5 {
 
 template <herr_t (*close)(hid_t)>
@@ -15,7 +17,7 @@ class Handle {
   Handle() = default;
   // Takes ownership of `id`; a negative id (HDF5's failure value) throws with `what` in the message.
   Handle(hid_t id, const std::string& what) : id_(id) {
-    if (id_ < 0) throw std::runtime_error("HDF5: cannot " + what);
+    if (id_ < 0) throw IoError("HDF5: cannot " + what);
   }
   Handle(const Handle&) = delete;
   Handle& operator=(const Handle&) = delete;
@@ -50,7 +52,7 @@ using PropertyList = Handle<H5Pclose>;
 
 // Throws when an HDF5 call that returns herr_t failed.
 inline void check(herr_t status, const std::string& what) {
-  if (status < 0) throw std::runtime_error("HDF5: cannot " + what);
+  if (status < 0) throw IoError("HDF5: cannot " + what);
 }
 
 // While alive, HDF5 does not print its error stack to stderr: froth reports failures as exceptions

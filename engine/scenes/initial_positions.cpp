@@ -1,6 +1,7 @@
 #include "engine/scenes/initial_positions.hpp"
 
 #include <filesystem>
+#include <iostream>
 #include <stdexcept>
 
 #include "engine/config/configuration.hpp"
@@ -44,14 +45,42 @@ StartingPositions from_configuration(const InitialConfiguration& configuration, 
   return start;
 }
 
+// Why a cached file cannot stand for `request`, or empty when it can: it must carry the key it was
+// built for (a file copied over another key's name fails here), a matching content checksum (checked
+// on reading: a flipped bit fails there), and the request's parameters.
+std::string cache_mismatch(const InitialConfiguration& cached, const ConfigurationRequest& request,
+                           const std::string& key) {
+  if (!cached.checksum_verified) return "it has no content checksum";
+  if (cached.cache_key != key) return "it was built for " + (cached.cache_key.empty() ? "no key" : cached.cache_key);
+  if (cached.radius != request.radius || cached.seed != request.seed) return "its radius or seed differ";
+  const std::size_t expected =
+      request.count > 0 ? static_cast<std::size_t>(request.count)
+                        : static_cast<std::size_t>(cached.base_count) * request.replicate * request.replicate *
+                              request.replicate;
+  if (cached.positions.size() != expected || cached.replicate != request.replicate) return "its particle count differs";
+  return "";
+}
+
 StartingPositions built(const Case& c, const std::string& cache_dir) {
   const ConfigurationRequest request = request_for(c);
   if (cache_dir.empty()) return from_configuration(build_configuration(request), {{"source", "built"}});
-  const std::filesystem::path cached = std::filesystem::path(cache_dir) / (configuration_cache_key(request) + ".h5");
-  if (std::filesystem::exists(cached))
-    return from_configuration(read_initial_configuration(cached.string()),
-                              {{"source", "cache"}, {"file", cached.string()}});
-  const InitialConfiguration configuration = build_configuration(request);
+  const std::string key = configuration_cache_key(request);
+  const std::filesystem::path cached = std::filesystem::path(cache_dir) / (key + ".h5");
+  if (std::filesystem::exists(cached)) {
+    std::string problem;
+    try {
+      const InitialConfiguration configuration = read_initial_configuration(cached.string());
+      problem = cache_mismatch(configuration, request, key);
+      if (problem.empty())
+        return from_configuration(configuration, {{"source", "cache"}, {"file", cached.string()}});
+    } catch (const std::exception& error) {
+      problem = error.what();
+    }
+    // Never used: rebuilt (deterministic, so the same configuration a good cache file would hold).
+    std::cerr << "froth: configuration cache " << cached.string() << " not used (" << problem << "); rebuilding it\n";
+  }
+  InitialConfiguration configuration = build_configuration(request);
+  configuration.cache_key = key;
   std::filesystem::create_directories(cache_dir);
   write_initial_configuration(cached.string(), configuration);  // atomic: concurrent builders are safe
   return from_configuration(configuration, {{"source", "built"}, {"file", cached.string()}});

@@ -6,7 +6,7 @@
 // Stepping is the scene's own: the gap closes like exp(-t) for spheres and ever faster for bubbles,
 // so a fixed step either wastes millions of steps far out or jumps through the last gaps. Each step
 // takes dt = 2^-k run.dt (run.dt capped at duration / 400) with the smallest k at which |dh| per
-// step stays below gap_fraction_per_step of max(h, h_min) (below the floor the speed is constant),
+// step stays below gap_fraction_per_step of max(|h|, h_min) (|h|: the overlap depth after contact),
 // judged from the last step's rate; a step that moved twice as far is undone and retaken smaller.
 #include <algorithm>
 #include <array>
@@ -251,7 +251,11 @@ Json run_squeeze_scene(const Case& c, const RunContext& context) {
       if (steps >= max_squeeze_steps)
         throw SimulationFailure("more than " + std::to_string(max_squeeze_steps) +
                                 " steps before the squeeze ended (is the pair held apart? set scene_params.duration)");
-      const double floored = std::max(h, c.model.h_min);
+      // The step's scale: the gap, floored at h_min; once the bodies overlap, the overlap depth. Below the
+      // floor the speed is constant, so steps of a fixed fraction of h_min would take millions of them
+      // to run out a duration past contact; a fraction of the depth keeps the deepening overlap (and
+      // any direct force that depends on it) resolved at a cost logarithmic in the depth.
+      const double floored = std::max(std::abs(h), c.model.h_min);
       int level = level_for(rate, floored, base_dt);
       stepper->save();
       for (;;) {

@@ -1,3 +1,4 @@
+#include <hdf5.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -23,6 +24,10 @@ void prefer_passive_openmp_waits(char** argv) {
 
 int main(int argc, char** argv) {
   prefer_passive_openmp_waits(argv);
+  // Every HDF5 file froth writes is closed by its RAII handle before exit. HDF5's own shutdown would
+  // close again a file whose flush failed (disk full) and crash in its metadata cache (SIGSEGV after
+  // the error was reported): it is not run. Must precede any other HDF5 call.
+  H5dont_atexit();
   using namespace froth::cli;
   CLI::App app{
       "froth: FLD simulations of sheared bubble and rigid-sphere suspensions, and campaigns of them.\n"

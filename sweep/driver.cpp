@@ -152,7 +152,7 @@ class SweepRun {
     out_ << "froth sweep " << campaign_.name << ": " << cases_.size() << " cases, " << queue.size()
          << " to run on " << shape_.workers << " workers x " << shape_.threads << " threads\n";
     const int code = dispatch_all(*backend, queue);
-    if (code == exit_interrupted) return code;
+    if (code != exit_ok) return code;  // interrupted, or the work folder cannot be written
     db::record_run_end(database_, campaign_id_);
     store_curves();
     const db::CampaignSummary summary = db::campaign_summaries(database_, campaign_.name).front();

@@ -9,11 +9,12 @@ namespace froth {
 
 namespace {
 
-// Fitted to peak RSS (see bench/README.md, "memory estimate"): a fixed part (the binary, HDF5, the
-// thread pool) and a part per particle (positions, neighbour lists, the pair blocks of the mobility
-// solve at phi 0.5, the densest froth builds), each rounded up.
-constexpr std::int64_t fixed_bytes = 32ll << 20;
-constexpr std::int64_t bytes_per_particle = 8000;
+// Peak RSS of `froth run -t 1` (/usr/bin/time -v, 3 steps, 2026-12-16, bench/README.md "Memory
+// estimate"): bubbles phi 0.3: 18.5 MB at N 4000, 36.8 MB at 16000 (1.5 kB per particle); bubbles
+// phi 0.5: 20.5 / 44.7 MB (2.0 kB); spheres phi 0.5 with trajectory and checkpoint: 35.4 / 87.7 MB
+// (4.4 kB, the most), about 18 MB fixed. The estimate takes the worst with a margin of ~1.4.
+constexpr std::int64_t fixed_bytes = 24ll << 20;
+constexpr std::int64_t bytes_per_particle = 6000;
 
 std::optional<std::int64_t> read_number_file(const std::string& path) {
   std::ifstream in(path);

@@ -59,7 +59,8 @@ inline std::string read_text(const fs::path& path) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-// A fake `froth run`: appends "<case folder name>" to RUNS_LOG (one line per computation), sleeps,
+// A fake `froth run`: appends "<case folder name>" to RUNS_LOG (one line per computation) and to
+// RUNS_LOG.clashes if another worker is in the same folder at that moment, sleeps,
 // then writes result.json with eta_r = 1 + 2.5 phi and the folder's name as case_id (the driver's
 // case folders are named by case_id). BEHAVIOUR: ok | bad_eta_once (eta_r "abc" on the first
 // attempt) | wrong_case_once (another resolved case on the first attempt) | cannot_run (exit 3).
@@ -68,7 +69,11 @@ inline std::string fake_worker(const fs::path& runs_log, const std::string& beha
 case_file=$2; out=$4; id=$(basename "$out")
 phi=$(grep -o '"phi": *[0-9.e-]*' "$case_file" | head -1 | sed 's/.*: *//')
 echo "$id" >> ')" + runs_log.string() + R"('
+# Two workers in one case folder at once would be the clash the case folder lock prevents.
+[ -e "$out/running" ] && echo "$id" >> ')" + runs_log.string() + R"(.clashes'
+touch "$out/running"
 sleep )" + std::to_string(sleep_seconds) + R"(
+rm -f "$out/running"
 behaviour=)" + behaviour + R"(
 if [ "$behaviour" = cannot_run ]; then echo "froth run: I/O failure: No space left on device" >&2; exit 3; fi
 eta=$(awk "BEGIN{print 1 + 2.5*$phi}")

@@ -71,6 +71,7 @@ TEST(SweepRobustness, DriversOfTwoDatabasesShareTheWorkFolderWithoutClashing) {
   }
   // No case folder was computed by two workers at once: each computation ended before the next began
   // in the same folder, and the second database ingested the first one's result (at most 8 runs).
+  EXPECT_FALSE(fs::exists(runs.string() + ".clashes")) << read_text(runs.string() + ".clashes");
   auto computed = lines(read_text(runs));
   EXPECT_LE(computed.size(), 8u);
   std::sort(computed.begin(), computed.end());

@@ -127,7 +127,7 @@ TEST(Campaign, StructuralErrorsNameTheirPath) {
   EXPECT_EQ(message_of(definition), "sweeps[0][\"particles.phi\"]: must be a non-empty array of values");
   definition = figure10_like();
   definition["replicas"] = 0;
-  EXPECT_EQ(message_of(definition), "replicas: must be an integer >= 1");
+  EXPECT_EQ(message_of(definition), "replicas: must be an integer in [1, 100000] (got 0)");
   definition = figure10_like();
   definition["sweep"] = Json::array();
   EXPECT_EQ(message_of(definition).rfind("sweep: unknown key", 0), 0u);

@@ -2,23 +2,11 @@
 
 #include <ctime>
 
+#include "sweep/campaign.hpp"
+
 namespace froth::sweep {
 
 namespace {
-
-const Json* at_dotted(const Json& root, const std::string& dotted) {
-  const Json* node = &root;
-  std::size_t start = 0;
-  while (start <= dotted.size()) {
-    const std::size_t dot = dotted.find('.', start);
-    const std::string key = dotted.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-    if (!node->is_object() || !node->contains(key)) return nullptr;
-    node = &(*node)[key];
-    if (dot == std::string::npos) break;
-    start = dot + 1;
-  }
-  return node;
-}
 
 // The fields the database stores as numbers (db/store.cpp): a string there would be stored as NULL.
 constexpr const char* numeric_fields[] = {
@@ -49,9 +37,9 @@ std::string result_problem(const Json& result, const std::string& case_id, const
   if (result.contains("case") && result["case"] != expected_case)
     return "its resolved case differs from the case " + case_id + " (the file belongs to another case)";
   for (const char* field : numeric_fields)
-    if (const Json* value = at_dotted(result, field); value && !value->is_number() && !value->is_null())
+    if (const Json* value = find_at_path(result, field); value && !value->is_number() && !value->is_null())
       return std::string(field) + " is " + value->dump() + ", not a number";
-  if (const Json* value = at_dotted(result, "engine_version"); value && !value->is_string())
+  if (const Json* value = find_at_path(result, "engine_version"); value && !value->is_string())
     return "engine_version is not a string";
   if (result.contains("series")) return series_problem(result["series"]);
   return "";

@@ -214,6 +214,7 @@ class SweepRun {
       problem = error.what();
     }
     if (problem.empty()) return result;
+    rejected_[case_id] = problem;
     const fs::path moved = quarantine_result(case_dir(case_id));
     print_finished(case_id, "quarantined", "result.json rejected (" + problem + "), moved to " + moved.string() +
                                                "; the case is computed again");
@@ -300,6 +301,7 @@ class SweepRun {
   bool conclude(const JobEnd& end) {
     const fs::path dir = case_dir(end.case_id);
     const std::string how = exit_description(end, options_.case_timeout_seconds);
+    rejected_.erase(end.case_id);  // only this attempt's file counts
     const auto result = checked_result(end.case_id);
     const bool physics_outcome = end.exit_code && (*end.exit_code == 0 || *end.exit_code == 1) && result;
     if (physics_outcome && succeeded(*result) && *end.exit_code == 0) {
@@ -322,6 +324,8 @@ class SweepRun {
     std::string what = end.exit_code && (*end.exit_code == 0 || *end.exit_code == 1)
                            ? how + " without a readable, valid result.json"
                            : how;
+    if (const auto rejected = rejected_.find(end.case_id); rejected != rejected_.end() && !result)
+      what = how + ", its result.json rejected: " + rejected->second;
     // Exit 3: the worker's environment (a write failed, not enough memory, the folder locked) - not the
     // case's fault, so retried like a crash and recorded, if it persists, with the worker's own words.
     if (end.exit_code == exit_cannot_run) what = "could not run (" + how + "): " + last_line(log_tail(dir / "log"));
@@ -382,6 +386,7 @@ class SweepRun {
   db::Database database_;
   std::map<std::string, FileLock> case_locks_;  // the case folders this run is computing
   std::map<std::string, bool> told_waiting_;
+  std::map<std::string, std::string> rejected_;  // why a case's last result.json was quarantined
   std::string host_;
   bool tty_;
   fs::path work_dir_;

@@ -47,7 +47,12 @@ class CheckedBuilder {
 
   std::string path_here() const {
     std::string path;
+    std::size_t shown = 0;
     for (const Frame& frame : frames_) {
+      if (++shown > 8) {  // a path 64 levels deep is noise past its start
+        path += "... (" + std::to_string(frames_.size()) + " levels)";
+        break;
+      }
       if (frame.array)
         path += "[" + std::to_string(frame.index) + "]";
       else if (!frame.key.empty())

@@ -20,6 +20,8 @@ Command add_table_command(CLI::App& parent);
 Command add_query_command(CLI::App& parent);
 Command add_config_command(CLI::App& parent);
 Command add_analyze_command(CLI::App& parent);
+Command add_export_command(CLI::App& parent);
+Command add_plot_command(CLI::App& parent);
 
 // A validator for options that must be finite and > 0 (a timeout, a memory limit).
 CLI::Validator positive_finite();

@@ -10,6 +10,7 @@
 #include "engine/geometry/box.hpp"
 #include "engine/io/h5md.hpp"
 #include "engine/io/hdf5_util.hpp"
+#include "engine/scenes/run_files.hpp"
 
 namespace froth {
 namespace {
@@ -23,7 +24,9 @@ fs::path fresh_directory(const std::string& name) {
   return dir;
 }
 
-bool python_has_h5py() { return std::system("/usr/bin/python3 -c 'import h5py' >/dev/null 2>&1") == 0; }
+bool python_has(const std::string& modules) {
+  return std::system(("/usr/bin/python3 -c 'import " + modules + "' >/dev/null 2>&1").c_str()) == 0;
+}
 
 nlohmann::json to_json(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 nlohmann::json to_json(const Mat3& m) {
@@ -109,9 +112,11 @@ const std::vector<double> radii(MovingSystem::count, 0.7);
 const std::vector<int> species{0, 1, 0, 1, 0, 1, 1};
 
 TEST(H5md, FileMatchesTheLayoutCheckedByPython) {
-  if (!python_has_h5py()) GTEST_SKIP() << "/usr/bin/python3 has no h5py";
+  // The check needs both: a fresh machine without them fails here, saying so, instead of skipping.
+  ASSERT_TRUE(python_has("h5py, numpy, MDAnalysis"))
+      << "/usr/bin/python3 lacks h5py, numpy or MDAnalysis: run scripts/setup.sh (python3-h5py, python3-mdanalysis)";
   const fs::path dir = fresh_directory("layout");
-  const std::string path = (dir / "trajectory.h5").string();
+  const std::string path = (dir / "trajectory.h5md").string();
   MovingSystem system;
   nlohmann::json expected{{"count", MovingSystem::count}, {"creator_version", "froth test (abc123)"},
                           {"radius", radii}, {"species", species}};
@@ -154,7 +159,7 @@ std::vector<double> strains_of(const std::string& path) {
 
 TEST(H5md, AppendingAfterARestartDropsFramesFromTheResumedStepOn) {
   const fs::path dir = fresh_directory("append");
-  const std::string path = (dir / "trajectory.h5").string();
+  const std::string path = (dir / "trajectory.h5md").string();
   MovingSystem system;
   {
     H5mdWriter writer(path, MovingSystem::count, radii, species, "v", false);
@@ -190,7 +195,7 @@ TEST(H5md, AppendingAfterARestartDropsFramesFromTheResumedStepOn) {
 
 TEST(H5md, AppendingToAMissingFileCreatesIt) {
   const fs::path dir = fresh_directory("append_missing");
-  const std::string path = (dir / "trajectory.h5").string();
+  const std::string path = (dir / "trajectory.h5md").string();
   MovingSystem system;
   {
     H5mdWriter writer(path, MovingSystem::count, radii, species, "v", true);
@@ -202,7 +207,7 @@ TEST(H5md, AppendingToAMissingFileCreatesIt) {
 
 TEST(H5md, AppendingToAnUnreadableFileSetsItAsideAndStartsAgain) {
   const fs::path dir = fresh_directory("append_unreadable");
-  const std::string path = (dir / "trajectory.h5").string();
+  const std::string path = (dir / "trajectory.h5md").string();
   MovingSystem system;
   {
     H5mdWriter writer(path, MovingSystem::count, radii, species, "v", false);
@@ -223,7 +228,7 @@ TEST(H5md, AppendingToAnUnreadableFileSetsItAsideAndStartsAgain) {
 
 TEST(H5md, AppendingWithAnotherParticleCountFails) {
   const fs::path dir = fresh_directory("append_count");
-  const std::string path = (dir / "trajectory.h5").string();
+  const std::string path = (dir / "trajectory.h5md").string();
   { H5mdWriter writer(path, MovingSystem::count, radii, species, "v", false); }
   EXPECT_THROW(H5mdWriter(path, 3, {0.7, 0.7, 0.7}, {0, 0, 0}, "v", true), std::runtime_error);
   fs::remove_all(dir);
@@ -231,7 +236,7 @@ TEST(H5md, AppendingWithAnotherParticleCountFails) {
 
 TEST(H5md, FramesMustKeepTheElementsOfTheFirstFrame) {
   const fs::path dir = fresh_directory("layout_fixed");
-  const std::string path = (dir / "trajectory.h5").string();
+  const std::string path = (dir / "trajectory.h5md").string();
   MovingSystem system;
   H5mdWriter writer(path, MovingSystem::count, radii, species, "v", false);
   writer.write_frame(system.frame(0, 0));
@@ -255,9 +260,62 @@ TEST(H5md, FramesMustKeepTheElementsOfTheFirstFrame) {
   fs::remove_all(dir);
 }
 
+bool has_attribute(hid_t file, const std::string& dataset, const char* name) {
+  const hdf5::Dataset d = hdf5::open_dataset(file, dataset);
+  return H5Aexists(d.id(), name) > 0;
+}
+
+// Files written before froth_unit carried H5MD `unit` attributes, which MDAnalysis refuses; a run
+// resumed into one (append) moves every one of them to froth_unit.
+TEST(H5md, AppendingToAFileWithUnitAttributesMovesThemToFrothUnit) {
+  const fs::path dir = fresh_directory("old_units");
+  const std::string path = (dir / trajectory_file_name).string();
+  MovingSystem system;
+  { H5mdWriter(path, MovingSystem::count, radii, species, "v", false).write_frame(system.frame(0, 0)); }
+  const std::vector<std::string> datasets{"particles/all/position/value", "particles/all/position/time",
+                                          "observables/stress/value", "particles/all/radius"};
+  {
+    const hdf5::File file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), "open " + path);
+    for (const std::string& name : datasets) {
+      const hdf5::Dataset d = hdf5::open_dataset(file.id(), name);
+      H5Adelete(d.id(), froth_unit_attribute);
+      hdf5::write_string_attribute(d.id(), "unit", "old");
+    }
+    const hdf5::Group units = hdf5::open_group(file.id(), "h5md/modules/units");
+    H5Adelete(units.id(), "system");
+  }
+  { H5mdWriter(path, MovingSystem::count, radii, species, "v", true).write_frame(system.frame(1, 1)); }
+  const hdf5::File file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + path);
+  for (const std::string& name : datasets) {
+    EXPECT_FALSE(has_attribute(file.id(), name, "unit")) << name;
+    const hdf5::Dataset d = hdf5::open_dataset(file.id(), name);
+    EXPECT_EQ(hdf5::read_string_attribute(d.id(), froth_unit_attribute), "old") << name;
+  }
+  const hdf5::Group units = hdf5::open_group(file.id(), "h5md/modules/units");
+  EXPECT_EQ(hdf5::read_string_attribute(units.id(), "system"), units_system);
+  fs::remove_all(dir);
+}
+
+// A run folder from before the .h5md name: readers find its trajectory.h5, a resumed run renames it.
+TEST(H5md, LegacyTrajectoryNameIsReadAndAdopted) {
+  const fs::path dir = fresh_directory("legacy_name");
+  EXPECT_EQ(existing_trajectory_path(dir.string()), (dir / "trajectory.h5md").string());
+  std::ofstream(dir / "trajectory.h5") << "old";
+  EXPECT_EQ(existing_trajectory_path(dir.string()), (dir / "trajectory.h5").string());
+  adopt_legacy_trajectory(dir.string());
+  EXPECT_FALSE(fs::exists(dir / "trajectory.h5"));
+  EXPECT_TRUE(fs::exists(dir / "trajectory.h5md"));
+  EXPECT_EQ(existing_trajectory_path(dir.string()), (dir / "trajectory.h5md").string());
+  std::ofstream(dir / "trajectory.h5") << "older";  // both present: the current name wins, nothing moves
+  adopt_legacy_trajectory(dir.string());
+  EXPECT_TRUE(fs::exists(dir / "trajectory.h5"));
+  EXPECT_EQ(existing_trajectory_path(dir.string()), (dir / "trajectory.h5md").string());
+  fs::remove_all(dir);
+}
+
 TEST(H5md, AnOpenBoxHasNoPeriodicBoundaries) {
   const fs::path dir = fresh_directory("open_box");
-  const std::string path = (dir / "trajectory.h5").string();
+  const std::string path = (dir / "trajectory.h5md").string();
   const LeesEdwardsBox box = LeesEdwardsBox::open();
   const Positions positions{Vec3(-1.0, 0, 0), Vec3(1.0, 0, 0)};
   {
@@ -292,7 +350,7 @@ TEST(H5md, SixtyThousandParticlesFitTheSizeBudget) {
   std::vector<double> shifts(n, 0.0);
   std::vector<Mat3> particle_stress(n);
   for (bool with_particle_stress : {false, true}) {
-    const std::string path = (dir / ("trajectory" + std::to_string(with_particle_stress) + ".h5")).string();
+    const std::string path = (dir / ("trajectory" + std::to_string(with_particle_stress) + ".h5md")).string();
     const auto start = std::chrono::steady_clock::now();
     {
       H5mdWriter writer(path, n, std::vector<double>(n, 0.5), std::vector<int>(n, 0), "v", false);

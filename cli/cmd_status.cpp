@@ -4,6 +4,7 @@
 #include "cli/commands.hpp"
 #include "db/store.hpp"
 #include "sweep/progress.hpp"
+#include "sweep/slurm.hpp"
 
 namespace froth::cli {
 
@@ -12,7 +13,8 @@ Command add_status_command(CLI::App& parent) {
   auto campaign = std::make_shared<std::string>();
   Command command;
   command.app = parent.add_subcommand(
-      "status", "Progress of the campaigns in a database (also while another process runs one)");
+      "status", "Progress of the campaigns in a database (also while another process runs one); for cases\n"
+      "submitted to Slurm, how many are pending, running or ended, with the job ids (from squeue)");
   command.app->add_option("campaign", *campaign, "campaign name (default: all)");
   command.app->add_option("--db", *db_path, "results database")->capture_default_str();
   command.run = [db_path, campaign] {
@@ -25,7 +27,13 @@ Command add_status_command(CLI::App& parent) {
                   << *db_path << "\n";
         return name ? exit_invalid_input : exit_ok;
       }
-      for (const auto& summary : summaries) std::cout << sweep::status_report(summary, db::unix_now());
+      for (const auto& summary : summaries) {
+        std::cout << sweep::status_report(summary, db::unix_now());
+        std::vector<sweep::slurm::TaskRef> tasks;
+        for (const auto& task : db::campaign_slurm_tasks(database, *db::find_campaign(database, summary.name)))
+          tasks.push_back({task.slurm_job_id, task.slurm_array_index});
+        std::cout << sweep::slurm::status_report(tasks, summary.name);
+      }
       return exit_ok;
     } catch (const std::exception& error) {
       std::cerr << "froth status: " << error.what() << "\n";

@@ -13,11 +13,25 @@ Command add_sweep_command(CLI::App& parent) {
   auto timeout = std::make_shared<double>(0);
   auto worker = std::make_shared<std::string>();
   auto work_dir = std::make_shared<std::string>();
+  auto backend = std::make_shared<std::string>("local");
+  auto cpus_per_task = std::make_shared<int>(0);
+  auto throttle = std::make_shared<int>(0);
+  auto partition = std::make_shared<std::string>();
+  auto account = std::make_shared<std::string>();
+  auto time_limit = std::make_shared<std::string>();
+  auto memory = std::make_shared<std::string>();
+  auto template_file = std::make_shared<std::string>();
   Command command;
   command.app = parent.add_subcommand(
       "sweep",
       "Run a campaign (docs/campaigns.md): validate and expand it, run every case not yet done in a pool\n"
-      "of `froth run` workers, record everything in the database. Run it again to resume.");
+      "of `froth run` workers (--backend local) or as Slurm array jobs (--backend slurm), record\n"
+      "everything in the database. Run it again to resume (with Slurm: to reattach to the jobs it\n"
+      "submitted, collect what finished and resubmit only what is missing or failed).\n"
+      "Exit status: 0 all cases done (--detach: submitted); 1 some cases failed; 2 invalid input;\n"
+      "130 interrupted.\n"
+      "Slurm example (README \"Running on a cluster\"): froth sweep campaigns/figure10-paper.json \\\n"
+      "  --backend slurm --cpus-per-task 4 --time-limit 12:00:00 --partition compute --work-dir /scratch/$USER/f10");
   auto* app = command.app;
   app->add_option("campaign", options->campaign_file, "campaign JSON file")->required()->check(CLI::ExistingFile);
   app->add_option("--db", options->db_path, "results database (created if missing)")->capture_default_str();
@@ -32,9 +46,44 @@ Command add_sweep_command(CLI::App& parent) {
   app->add_flag("--dry-run", options->dry_run, "print the expanded cases (ids, parameters, done or not) and exit");
   app->add_flag("--retry-failed", options->retry_failed, "run cases recorded as failed again");
   app->add_option("--work-dir", *work_dir, "folder of the case folders (default: froth-work next to the db)");
+  app->add_option("--backend", *backend, "where the workers run: local (this machine) or slurm (array jobs)")
+      ->check(CLI::IsMember({"local", "slurm"}))
+      ->capture_default_str();
+  const std::string slurm_group = "Slurm (--backend slurm)";
+  app->add_option("--cpus-per-task", *cpus_per_task,
+                  "cores per array task, also each worker's --threads (default: --threads, else 1)")
+      ->check(CLI::PositiveNumber)->group(slurm_group);
+  app->add_option("--partition", *partition, "sbatch --partition")->group(slurm_group);
+  app->add_option("--account", *account, "sbatch --account")->group(slurm_group);
+  app->add_option("--time-limit", *time_limit, "sbatch --time per task, e.g. 12:00:00 (killed tasks are retried and "
+                                               "resume from their checkpoint)")->group(slurm_group);
+  app->add_option("--mem", *memory, "sbatch --mem per task, e.g. 4G")->group(slurm_group);
+  app->add_option("--throttle", *throttle, "at most this many tasks of an array run at once (--array=0-K%M)")
+      ->check(CLI::PositiveNumber)->group(slurm_group);
+  app->add_option("--sbatch-line", options->slurm.sbatch_lines,
+                  "extra line for every script, e.g. '--qos=long' (repeatable; '#SBATCH ' is added)")
+      ->group(slurm_group);
+  app->add_option("--sbatch-template", *template_file, "file whose lines (#SBATCH, module load, ...) go into every script")
+      ->check(CLI::ExistingFile)->group(slurm_group);
+  app->add_flag("--detach", options->slurm.detach,
+                "submit, record the job ids and return; the same command later collects the results")
+      ->group(slurm_group);
+  app->add_option("--poll-seconds", options->slurm.poll_seconds, "first squeue interval (backs off to 60 s)")
+      ->check(CLI::PositiveNumber)->group(slurm_group)->capture_default_str();
   app->add_option("--worker", *worker, "worker executable (testing): invoked as WORKER run CASE --out DIR --threads T")
       ->group("");  // advanced: hidden from --help
-  command.run = [options, workers, threads, timeout, worker, work_dir] {
+  command.run = [=] {
+    options->backend = *backend == "slurm" ? sweep::BackendKind::slurm : sweep::BackendKind::local;
+    options->slurm.cpus_per_task = *cpus_per_task > 0 ? *cpus_per_task : (*threads > 0 ? *threads : 1);
+    if (*throttle > 0) options->slurm.throttle = *throttle;
+    auto set = [](std::optional<std::string>& target, const std::string& value) {
+      if (!value.empty()) target = value;
+    };
+    set(options->slurm.partition, *partition);
+    set(options->slurm.account, *account);
+    set(options->slurm.time_limit, *time_limit);
+    set(options->slurm.memory, *memory);
+    if (!template_file->empty()) options->slurm.template_file = *template_file;
     if (*workers > 0) options->workers = *workers;
     if (*threads > 0) options->threads = *threads;
     if (*timeout > 0) options->case_timeout_seconds = *timeout;

@@ -125,6 +125,13 @@ CREATE TABLE fits (
   FOREIGN KEY (campaign_id, curve_index) REFERENCES curves(campaign_id, curve_index) ON DELETE CASCADE
 );
 )sql",
+      // 2: the Slurm backend (a case's array task) and retries that survive a resumed sweep.
+      R"sql(
+ALTER TABLE cases ADD COLUMN retries INTEGER NOT NULL DEFAULT 0;  -- crash retries used, over all runs
+ALTER TABLE cases ADD COLUMN slurm_job_id TEXT;        -- array job of the submitted attempt, or NULL
+ALTER TABLE cases ADD COLUMN slurm_array_index INTEGER; -- its task: the case's line in the manifest
+CREATE INDEX cases_by_slurm_job ON cases(slurm_job_id) WHERE slurm_job_id IS NOT NULL;
+)sql",
   };
   return list;
 }

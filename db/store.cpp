@@ -182,24 +182,43 @@ std::vector<std::string> campaign_names(const Database& database) {
   return names;
 }
 
+namespace {
+
+constexpr const char* case_state_columns = "c.case_id, c.status, c.attempts, c.retries, c.slurm_job_id, c.slurm_array_index";
+
+CaseState case_state_of(const Statement& row) {
+  return {row.text(0), case_status_from_string(row.text(1)), static_cast<int>(row.integer(2)),
+          static_cast<int>(row.integer(3)), row.optional_text(4), optional_int(row, 5)};
+}
+
+}  // namespace
+
 std::vector<CaseState> campaign_case_states(const Database& database, std::int64_t campaign_id) {
-  auto select = database.prepare(R"sql(
-SELECT c.case_id, c.status, c.attempts FROM campaign_cases m JOIN cases c USING (case_id)
-WHERE m.campaign_id = ? ORDER BY m.position)sql");
+  auto select = database.prepare(std::string("SELECT ") + case_state_columns + R"sql(
+FROM campaign_cases m JOIN cases c USING (case_id) WHERE m.campaign_id = ? ORDER BY m.position)sql");
   select.bind(1, campaign_id);
   std::vector<CaseState> states;
-  while (select.step())
-    states.push_back({select.text(0), case_status_from_string(select.text(1)),
-                      static_cast<int>(select.integer(2))});
+  while (select.step()) states.push_back(case_state_of(select));
   return states;
 }
 
 std::optional<CaseState> case_state(const Database& database, const std::string& case_id) {
-  auto select = database.prepare("SELECT case_id, status, attempts FROM cases WHERE case_id = ?");
+  auto select = database.prepare(std::string("SELECT ") + case_state_columns + " FROM cases c WHERE case_id = ?");
   select.bind(1, case_id);
   if (!select.step()) return std::nullopt;
-  return CaseState{select.text(0), case_status_from_string(select.text(1)),
-                   static_cast<int>(select.integer(2))};
+  return case_state_of(select);
+}
+
+std::vector<SlurmTask> campaign_slurm_tasks(const Database& database, std::int64_t campaign_id) {
+  auto select = database.prepare(R"sql(
+SELECT c.case_id, c.slurm_job_id, c.slurm_array_index FROM campaign_cases m JOIN cases c USING (case_id)
+WHERE m.campaign_id = ? AND c.status = 'running' AND c.slurm_job_id IS NOT NULL
+ORDER BY c.slurm_job_id, c.slurm_array_index)sql");
+  select.bind(1, campaign_id);
+  std::vector<SlurmTask> tasks;
+  while (select.step())
+    tasks.push_back({select.text(0), select.text(1), static_cast<int>(select.integer(2))});
+  return tasks;
 }
 
 void mark_running(const Database& database, const std::string& case_id, const std::string& host) {
@@ -215,19 +234,54 @@ UPDATE cases SET status = 'running', attempts = attempts + 1, host = ?2, started
   transaction.commit();
 }
 
+void mark_submitted(const Database& database, const std::vector<std::string>& case_ids,
+                    const std::string& slurm_job_id) {
+  Transaction transaction(database);
+  auto update = database.prepare(R"sql(
+UPDATE cases SET status = 'running', attempts = attempts + 1, host = NULL, started_at = ?2,
+  finished_at = NULL, slurm_job_id = ?3, slurm_array_index = ?4 WHERE case_id = ?1)sql");
+  int index = 0;
+  for (const std::string& case_id : case_ids) {
+    update.bind(1, case_id).bind(2, unix_now()).bind(3, slurm_job_id).bind(4, index++);
+    update.run();
+    update.reset();
+  }
+  transaction.commit();
+}
+
 void mark_queued(const Database& database, const std::string& case_id,
                  const std::optional<std::string>& error, const std::optional<std::string>& exit_status) {
   Transaction transaction(database);
   database
       .prepare(R"sql(
 UPDATE cases SET status = 'queued', queued_at = ?2, error = coalesce(?3, error),
-  exit_status = coalesce(?4, exit_status) WHERE case_id = ?1)sql")
+  exit_status = coalesce(?4, exit_status), slurm_job_id = NULL, slurm_array_index = NULL
+WHERE case_id = ?1)sql")
       .bind(1, case_id)
       .bind(2, unix_now())
       .bind(3, error)
       .bind(4, exit_status)
       .run();
   transaction.commit();
+}
+
+void mark_retry(const Database& database, const std::string& case_id, const std::string& error,
+                const std::string& exit_status) {
+  Transaction transaction(database);
+  database
+      .prepare(R"sql(
+UPDATE cases SET status = 'queued', queued_at = ?2, error = ?3, exit_status = ?4, retries = retries + 1,
+  slurm_job_id = NULL, slurm_array_index = NULL WHERE case_id = ?1)sql")
+      .bind(1, case_id)
+      .bind(2, unix_now())
+      .bind(3, error)
+      .bind(4, exit_status)
+      .run();
+  transaction.commit();
+}
+
+void reset_retries(const Database& database, const std::string& case_id) {
+  database.prepare("UPDATE cases SET retries = 0 WHERE case_id = ?").bind(1, case_id).run();
 }
 
 void mark_failed(const Database& database, const std::string& case_id, const Failure& failure) {

@@ -48,15 +48,30 @@ struct CaseState {
   std::string case_id;
   CaseStatus status = CaseStatus::queued;
   int attempts = 0;
+  int retries = 0;  // crash retries used so far, over all runs of any sweep
+  // The Slurm array task of the submitted attempt (status running), if it went to Slurm.
+  std::optional<std::string> slurm_job_id;
+  std::optional<int> slurm_array_index;
 };
 std::vector<CaseState> campaign_case_states(const Database& database, std::int64_t campaign_id);
 std::optional<CaseState> case_state(const Database& database, const std::string& case_id);
 
 void mark_running(const Database& database, const std::string& case_id, const std::string& host);
+// Cases handed to Slurm as one array job (one transaction): each is running, with its task index
+// (its position in `case_ids`, the manifest's line order) and the job id.
+void mark_submitted(const Database& database, const std::vector<std::string>& case_ids,
+                    const std::string& slurm_job_id);
 // Back to the queue (interrupted, or to be retried); `error` describes the last attempt, if any.
+// The Slurm task, if any, is forgotten.
 void mark_queued(const Database& database, const std::string& case_id,
                  const std::optional<std::string>& error = std::nullopt,
                  const std::optional<std::string>& exit_status = std::nullopt);
+// Back to the queue after a crash, one more retry used (kept across runs: a resumed sweep does not
+// get a fresh budget).
+void mark_retry(const Database& database, const std::string& case_id, const std::string& error,
+                const std::string& exit_status);
+// A fresh retry budget: the user asked to run failed cases again (--retry-failed).
+void reset_retries(const Database& database, const std::string& case_id);
 
 struct Failure {
   std::string error;        // the physics reason, or what happened to the worker
@@ -86,6 +101,14 @@ struct CampaignSummary {
   std::optional<double> mean_wall_seconds;  // over this campaign's done cases
   double running_seconds = 0;               // summed elapsed time of running cases
 };
+// The Slurm tasks a campaign's cases are waiting for (status running with a job id), by job id.
+struct SlurmTask {
+  std::string case_id;
+  std::string slurm_job_id;
+  int slurm_array_index = 0;
+};
+std::vector<SlurmTask> campaign_slurm_tasks(const Database& database, std::int64_t campaign_id);
+
 // All campaigns, or the one named (empty if unknown).
 std::vector<CampaignSummary> campaign_summaries(const Database& database,
                                                 const std::optional<std::string>& name = std::nullopt);

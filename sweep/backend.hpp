@@ -23,6 +23,7 @@ struct JobEnd {
   int signal = 0;
   bool timed_out = false;
   double wall_seconds = 0;
+  std::string killed_by;  // who ended it, when known: "time limit (Slurm TIMEOUT)"
 };
 
 class Backend {

@@ -11,7 +11,9 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <set>
 #include <sstream>
+#include <thread>
 
 #include "db/store.hpp"
 #include "sweep/backend.hpp"
@@ -109,6 +111,7 @@ std::string key_parameters(const ExpandedCase& expanded, const Campaign& campaig
 }
 
 std::string exit_description(const JobEnd& end, const std::optional<double>& timeout) {
+  if (!end.killed_by.empty()) return end.killed_by;
   if (end.timed_out) return "timeout after " + format_duration(timeout.value_or(0));
   if (end.exit_code) return "exit " + std::to_string(*end.exit_code);
   return "signal " + std::to_string(end.signal);
@@ -140,6 +143,22 @@ std::string format_eta(const Json& result) {
   return text;
 }
 
+// "jobs 41, 42" of the tasks, in order.
+std::string job_list(const std::vector<db::SlurmTask>& tasks) {
+  std::set<std::string> jobs;
+  for (const db::SlurmTask& task : tasks) jobs.insert(task.slurm_job_id);
+  std::string text = jobs.size() == 1 ? "job " : "jobs ";
+  bool first = true;
+  for (const std::string& job : jobs) text += (first ? "" : ", ") + job, first = false;
+  return text;
+}
+
+fs::path this_executable() { return fs::read_symlink("/proc/self/exe"); }
+
+fs::path work_dir_of(const SweepOptions& options) {
+  return fs::absolute(options.work_dir.value_or(fs::absolute(options.db_path).parent_path() / "froth-work"));
+}
+
 class SweepRun {
  public:
   SweepRun(const SweepOptions& options, const Campaign& campaign, std::vector<ResolvedCase> cases,
@@ -147,13 +166,17 @@ class SweepRun {
       : options_(options), campaign_(campaign), cases_(std::move(cases)), out_(out), err_(err),
         database_(options.db_path, db::OpenMode::read_write), host_(host_name()),
         tty_(&out == &std::cout && ::isatty(STDOUT_FILENO)) {
-    work_dir_ = options.work_dir.value_or(fs::absolute(options.db_path).parent_path() / "froth-work");
+    work_dir_ = work_dir_of(options);
     for (std::size_t i = 0; i < cases_.size(); ++i) index_of_[cases_[i].case_id] = i;
   }
 
   int run() {
     campaign_id_ = db::record_campaign(database_, record(), memberships());
     std::deque<std::string> queue = initial_queue();
+    if (options_.backend == BackendKind::slurm) return run_on_slurm(queue);
+    if (const auto tasks = db::campaign_slurm_tasks(database_, campaign_id_); !tasks.empty())
+      err_ << "froth sweep: " << tasks.size() << " cases are in Slurm jobs (" << job_list(tasks)
+           << "); they are left to them: collect them with --backend slurm\n";
     const int cores = available_cores();
     shape_ = choose_worker_shape(options_.workers, options_.threads, cores, static_cast<int>(queue.size()));
     if (shape_.workers * shape_.threads > cores)
@@ -166,12 +189,7 @@ class SweepRun {
          << " to run on " << shape_.workers << " workers x " << shape_.threads << " threads\n";
     const int code = dispatch_all(*backend, queue);
     if (code == 130) return code;
-    db::record_run_end(database_, campaign_id_);
-    store_curves();
-    const db::CampaignSummary summary = db::campaign_summaries(database_, campaign_.name).front();
-    clear_status();
-    out_ << "froth sweep " << campaign_.name << ": " << status_line(summary, db::unix_now(), shape_.workers) << "\n";
-    return summary.failed > 0 ? 1 : 0;
+    return finish();
   }
 
  private:
@@ -189,6 +207,15 @@ class SweepRun {
 
   fs::path case_dir(const std::string& case_id) const { return work_dir_ / case_id; }
 
+  int finish() {
+    db::record_run_end(database_, campaign_id_);
+    store_curves();
+    const db::CampaignSummary summary = db::campaign_summaries(database_, campaign_.name).front();
+    clear_status();
+    out_ << "froth sweep " << campaign_.name << ": " << status_line(summary, db::unix_now(), std::nullopt) << "\n";
+    return summary.failed > 0 ? 1 : 0;
+  }
+
   // Cases not done: interrupted ones re-queued; results left by a worker the driver did not ingest
   // (killed in between) are ingested now instead of recomputed.
   std::deque<std::string> initial_queue() {
@@ -196,6 +223,8 @@ class SweepRun {
     for (const db::CaseState& state : db::campaign_case_states(database_, campaign_id_)) {
       if (state.status == db::CaseStatus::done) continue;
       if (state.status == db::CaseStatus::failed && !options_.retry_failed) continue;
+      if (state.status == db::CaseStatus::running && state.slurm_job_id) continue;  // its task decides
+      if (state.status == db::CaseStatus::failed) db::reset_retries(database_, state.case_id);
       if (const auto result = readable_result(case_dir(state.case_id));
           result && succeeded(*result) && result->value("case_id", state.case_id) == state.case_id) {
         db::ingest_result(database_, state.case_id, *result, result->value("wall_seconds", 0.0));
@@ -277,13 +306,157 @@ class SweepRun {
     const std::string what = end.exit_code && (*end.exit_code == 0 || *end.exit_code == 1)
                                  ? how + " without a readable result.json"
                                  : how;
-    if (attempts_[end.case_id] <= options_.retries) {
-      db::mark_queued(database_, end.case_id, "attempt " + std::to_string(attempts_[end.case_id]) + ": " + what, how);
+    // The retry budget is the database's: a resumed sweep does not get a fresh one.
+    const db::CaseState state = *db::case_state(database_, end.case_id);
+    if (state.retries < options_.retries) {
+      db::mark_retry(database_, end.case_id, "attempt " + std::to_string(state.attempts) + ": " + what, how);
       print_finished(end.case_id, "retry", what);
       return false;
     }
-    fail(end, how, "worker crashed (" + what + ") on all " + std::to_string(attempts_[end.case_id]) + " attempts");
+    fail(end, how, "worker crashed (" + what + ") on all " + std::to_string(state.attempts) + " attempts");
     return true;
+  }
+
+  // ---- The Slurm backend: submit array jobs, poll squeue, conclude tasks from their case folders.
+
+  int run_on_slurm(std::deque<std::string>& queue) {
+    const slurm::SlurmOptions& slurm_options = options_.slurm;
+    slurm::require_slurm_commands();
+    worker_ = fs::absolute(options_.worker.value_or(this_executable()));
+    fs::create_directories(work_dir_ / "slurm");
+    max_array_size_ = static_cast<std::size_t>(slurm::max_array_size());
+    for (const db::SlurmTask& task : db::campaign_slurm_tasks(database_, campaign_id_))
+      tracked_[slurm::task_key(task.slurm_job_id, task.slurm_array_index)] = task;
+    db::record_run_start(database_, campaign_id_, 0, slurm_options.cpus_per_task, ::getpid(), host_);
+    out_ << "froth sweep " << campaign_.name << ": " << cases_.size() << " cases, " << queue.size()
+         << " to submit to Slurm with " << slurm_options.cpus_per_task << " cpus per task";
+    if (!tracked_.empty()) out_ << "; reattached to " << tracked_.size() << " tasks of " << job_list(tracked_tasks());
+    out_ << "\n";
+    submit_all(queue);
+    if (slurm_options.detach) {
+      out_ << "froth sweep " << campaign_.name << ": detached; " << tracked_.size()
+           << " tasks in Slurm. `froth status` shows them; the same command collects the results.\n";
+      return 0;
+    }
+    const int code = poll_slurm();
+    if (code != 0) return code;
+    return finish();
+  }
+
+  std::vector<db::SlurmTask> tracked_tasks() const {
+    std::vector<db::SlurmTask> tasks;
+    for (const auto& [key, task] : tracked_) tasks.push_back(task);
+    return tasks;
+  }
+
+  // Until every task is concluded: squeue at a modest, backing-off rate; a task that left the queue
+  // is concluded from its case folder (task-end.json, result.json) and, if it is retried, resubmitted.
+  int poll_slurm() {
+    InterruptGuard guard;
+    const slurm::SlurmOptions& slurm_options = options_.slurm;
+    double interval = slurm_options.poll_seconds;
+    bool warned = false;
+    while (!tracked_.empty()) {
+      std::set<std::string> jobs;
+      for (const auto& [key, task] : tracked_) jobs.insert(task.slurm_job_id);
+      const auto queued = slurm::queued_tasks(jobs, campaign_.name);
+      bool changed = false;
+      if (!queued) {
+        if (!warned) err_ << "froth sweep: warning: squeue did not answer; waiting (nothing is concluded meanwhile)\n";
+        warned = true;
+      } else {
+        warned = false;
+        std::deque<std::string> again;
+        for (auto it = tracked_.begin(); it != tracked_.end();) {
+          if (queued->count(it->first) != 0) {
+            ++it;
+            continue;
+          }
+          changed = true;
+          if (!conclude_task(it->second)) again.push_back(it->second.case_id);
+          it = tracked_.erase(it);
+        }
+        submit_all(again);
+      }
+      show_status();
+      interval = changed ? slurm_options.poll_seconds : std::min(interval * 1.5, slurm_options.poll_max_seconds);
+      for (const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(interval);
+           !tracked_.empty() && !interrupted && std::chrono::steady_clock::now() < until;)
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      if (interrupted) {
+        clear_status();
+        err_ << "froth sweep: interrupted; the " << tracked_.size() << " Slurm tasks of " << job_list(tracked_tasks())
+             << " keep running. Run the same command to reattach (or scancel them).\n";
+        return 130;
+      }
+    }
+    return 0;
+  }
+
+  bool conclude_task(const db::SlurmTask& task) {
+    const fs::path dir = case_dir(task.case_id);
+    JobEnd end;
+    end.case_id = task.case_id;
+    const auto task_end = slurm::read_task_end(dir, task.slurm_job_id, task.slurm_array_index);
+    if (task_end) {
+      end.wall_seconds = std::max(0.0, task_end->ended_at - task_end->started_at);
+      if (task_end->exit_code < 128) end.exit_code = task_end->exit_code;
+      else end.signal = task_end->exit_code - 128;
+    }
+    const fs::path output = slurm::task_output(work_dir_, campaign_.name, task.slurm_job_id, task.slurm_array_index);
+    if (!end.exit_code) end.killed_by = slurm::killed_by(task.slurm_job_id, task.slurm_array_index, output);
+    if (!task_end) end.killed_by += ", before the task could write " + std::string(slurm::task_end_file);
+    return conclude(end);
+  }
+
+  void submit_all(std::deque<std::string>& cases) {
+    while (!cases.empty()) {
+      std::vector<std::string> batch;
+      while (!cases.empty() && batch.size() < max_array_size_) {
+        prepare_case_folder(cases.front());
+        batch.push_back(cases.front());
+        cases.pop_front();
+      }
+      submit_batch(batch);
+    }
+  }
+
+  void prepare_case_folder(const std::string& case_id) {
+    const ResolvedCase& item = cases_[index_of_.at(case_id)];
+    const fs::path dir = case_dir(case_id);
+    fs::create_directories(dir);
+    fs::remove(dir / "result.json");  // never mistake an earlier attempt's files for this one's
+    fs::remove(dir / slurm::task_end_file);
+    write_atomically(dir / "case.json", item.expanded.user_case.dump(2) + "\n");
+    std::ofstream(dir / "log", std::ios::app) << "---- froth sweep: submitted to Slurm from " << host_ << "\n";
+  }
+
+  // The next free script name: <campaign>-<n>.sh, never overwriting one a queued job still reads.
+  fs::path next_script() const {
+    for (int n = 1;; ++n) {
+      const fs::path script = work_dir_ / "slurm" / (campaign_.name + "-" + std::to_string(n) + ".sh");
+      if (!fs::exists(script)) return script;
+    }
+  }
+
+  void submit_batch(const std::vector<std::string>& case_ids) {
+    if (case_ids.empty()) return;
+    slurm::ArrayBatch batch{campaign_.name, next_script(), {}, {}};
+    batch.manifest = fs::path(batch.script).replace_extension(".manifest");
+    std::string manifest;
+    for (const std::string& case_id : case_ids) {
+      batch.case_dirs.push_back(case_dir(case_id));
+      manifest += fs::absolute(case_dir(case_id)).string() + "\n";
+    }
+    write_atomically(batch.manifest, manifest);
+    write_atomically(batch.script, slurm::array_script(batch, options_.slurm, worker_, fs::absolute(work_dir_)));
+    const std::string job = slurm::submit(batch.script, slurm::array_spec(case_ids.size(), options_.slurm.throttle));
+    db::mark_submitted(database_, case_ids, job);
+    for (std::size_t i = 0; i < case_ids.size(); ++i)
+      tracked_[slurm::task_key(job, static_cast<int>(i))] = {case_ids[i], job, static_cast<int>(i)};
+    clear_status();
+    out_ << "[submitted] job " << job << ": " << case_ids.size() << " cases (" << batch.script.string() << ")\n";
+    out_.flush();
   }
 
   void fail(const JobEnd& end, const std::string& how, const std::string& error) {
@@ -332,11 +505,60 @@ class SweepRun {
   fs::path work_dir_;
   std::map<std::string, std::size_t> index_of_;
   std::map<std::string, int> attempts_;  // in this run
+  fs::path worker_;                       // Slurm: the froth the tasks run
+  std::size_t max_array_size_ = 1001;
+  std::map<std::string, db::SlurmTask> tracked_;  // by "JOB_INDEX": tasks not yet concluded
   std::int64_t campaign_id_ = 0;
   WorkerShape shape_;
   bool status_shown_ = false;
   int finished_lines_ = 0;
 };
+
+// The array scripts a sweep would submit now (cases neither done nor in Slurm; failed ones with
+// --retry-failed), and Slurm's `sbatch --test-only` verdict on each when Slurm answers.
+void print_slurm_dry_run(const SweepOptions& options, const Campaign& campaign, const std::vector<ResolvedCase>& cases,
+                         const std::optional<db::Database>& database, std::ostream& out) {
+  const fs::path work_dir = work_dir_of(options);
+  std::vector<fs::path> dirs;
+  for (const ResolvedCase& item : cases) {
+    const auto state = database ? db::case_state(*database, item.case_id) : std::nullopt;
+    if (state && (state->status == db::CaseStatus::done || state->status == db::CaseStatus::running ||
+                  (state->status == db::CaseStatus::failed && !options.retry_failed)))
+      continue;
+    dirs.push_back(work_dir / item.case_id);
+  }
+  if (dirs.empty()) {
+    out << "nothing to submit to Slurm\n";
+    return;
+  }
+  bool reachable = true;
+  std::size_t batch_size = 1001;
+  try {
+    slurm::require_slurm_commands();
+    batch_size = static_cast<std::size_t>(slurm::max_array_size());
+  } catch (const std::exception& error) {
+    reachable = false;
+    out << "(Slurm not reachable, no sbatch --test-only: " << error.what() << ")\n";
+  }
+  const fs::path worker = fs::absolute(options.worker.value_or(this_executable()));
+  const fs::path scratch = fs::temp_directory_path() / ("froth-dry-run-" + std::to_string(::getpid()));
+  for (std::size_t first = 0, n = 1; first < dirs.size(); first += batch_size, ++n) {
+    slurm::ArrayBatch batch{campaign.name, work_dir / "slurm" / (campaign.name + "-" + std::to_string(n) + ".sh"), {}, {}};
+    batch.manifest = fs::path(batch.script).replace_extension(".manifest");
+    batch.case_dirs.assign(dirs.begin() + static_cast<std::ptrdiff_t>(first),
+                           dirs.begin() + static_cast<std::ptrdiff_t>(std::min(dirs.size(), first + batch_size)));
+    const std::string script = slurm::array_script(batch, options.slurm, worker, work_dir);
+    const std::string array = slurm::array_spec(batch.case_dirs.size(), options.slurm.throttle);
+    out << "---- " << batch.script.string() << " (sbatch --array=" << array << ", " << batch.case_dirs.size()
+        << " cases)\n" << script;
+    if (!reachable) continue;
+    fs::create_directories(scratch);
+    const fs::path trial = scratch / batch.script.filename();
+    write_atomically(trial, script);
+    out << "---- sbatch --test-only: " << slurm::test_only(trial, array) << "\n";
+  }
+  fs::remove_all(scratch);
+}
 
 void print_dry_run(const SweepOptions& options, const Campaign& campaign, const std::vector<ResolvedCase>& cases,
                    std::ostream& out) {
@@ -355,6 +577,7 @@ void print_dry_run(const SweepOptions& options, const Campaign& campaign, const 
   std::string summary;
   for (const auto& [status, count] : counts) summary += (summary.empty() ? "" : ", ") + std::to_string(count) + " " + status;
   out << summary << "\n";
+  if (options.backend == BackendKind::slurm) print_slurm_dry_run(options, campaign, cases, database, out);
 }
 
 }  // namespace

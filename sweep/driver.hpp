@@ -6,8 +6,11 @@
 #include <optional>
 
 #include "sweep/resolver.hpp"
+#include "sweep/slurm.hpp"
 
 namespace froth::sweep {
+
+enum class BackendKind { local, slurm };
 
 struct SweepOptions {
   std::filesystem::path campaign_file;
@@ -20,6 +23,8 @@ struct SweepOptions {
   bool retry_failed = false;                // re-queue cases recorded as failed
   std::optional<std::filesystem::path> worker;    // default: this executable
   std::optional<std::filesystem::path> work_dir;  // default: froth-work next to the database
+  BackendKind backend = BackendKind::local;
+  slurm::SlurmOptions slurm;                      // with backend slurm
 };
 
 struct WorkerShape {
@@ -29,8 +34,9 @@ struct WorkerShape {
 // Fills the machine without oversubscribing (workers * threads <= cores) for `cases` to run.
 WorkerShape choose_worker_shape(std::optional<int> workers, std::optional<int> threads, int cores, int cases);
 
-// The process exit code: 0 all cases done, 1 some failed, 2 invalid input (database untouched),
-// 130 interrupted (the same command resumes).
+// The process exit code: 0 all cases done (or, with --detach, submitted), 1 some failed, 2 invalid
+// input (database untouched), 130 interrupted (the same command resumes; Slurm tasks keep running
+// and the same command reattaches to them).
 int run_sweep(const SweepOptions& options, const CaseResolver& resolver, std::ostream& out, std::ostream& err);
 
 // Cores this process may use.

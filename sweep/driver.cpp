@@ -400,8 +400,11 @@ class SweepRun {
     const auto task_end = slurm::read_task_end(dir, task.slurm_job_id, task.slurm_array_index);
     if (task_end) {
       end.wall_seconds = std::max(0.0, task_end->ended_at - task_end->started_at);
-      if (task_end->exit_code < 128) end.exit_code = task_end->exit_code;
-      else end.signal = task_end->exit_code - 128;
+      if (task_end->exit_code >= 0 && task_end->exit_code < 128) end.exit_code = task_end->exit_code;
+      else end.signal = std::max(0, task_end->exit_code - 128);
+      // Slurm's SIGTERM came as the worker finished: its result is complete (written atomically, and
+      // an earlier attempt's was removed before submission), so it is not computed again.
+      if (const auto result = readable_result(dir); !end.exit_code && result && succeeded(*result)) end.exit_code = 0;
     }
     const fs::path output = slurm::task_output(work_dir_, campaign_.name, task.slurm_job_id, task.slurm_array_index);
     if (!end.exit_code) end.killed_by = slurm::killed_by(task.slurm_job_id, task.slurm_array_index, output);

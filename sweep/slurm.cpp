@@ -196,9 +196,13 @@ export OMP_NUM_THREADS=)sh" << threads << R"sh(
 )sh" << quoted(worker.string()) << R"sh( run "$dir/case.json" --out "$dir" --threads )sh" << threads
     << R"sh( --config-cache )sh" << quoted((work_dir / "configurations").string()) << R"sh( >>"$dir/log" 2>&1 &
 worker=$!
-while kill -0 "$worker" 2>/dev/null; do wait "$worker"; done
-wait "$worker"
-code=$?
+# A wait interrupted by the TERM trap returns early: wait again while the worker lives. (A last
+# `wait` after it ended returns -1 under slurmstepd, so the status is the loop's.)
+while :; do
+  wait "$worker"
+  code=$?
+  kill -0 "$worker" 2>/dev/null || break
+done
 printf '{"exit_code": %d, "terminated": %s, "slurm_job_id": "%s", "slurm_array_index": %d, "host": "%s", "started_at": %s, "ended_at": %s}\n' \
   "$code" "$terminated" "$SLURM_ARRAY_JOB_ID" "$SLURM_ARRAY_TASK_ID" "$(hostname)" "$started" "$(date +%s.%N)" \
   >"$dir/task-end.json.tmp"

@@ -12,8 +12,16 @@ foreach(dir ${test_dirs})
       target_compile_definitions(test_${name} PRIVATE
         FROTH_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FROTH_BINARY="$<TARGET_FILE:froth>")
       add_dependencies(test_${name} froth)
-      # Sleeping OpenMP waits: busy-waiting threads collapse when tests share the 2 CI cores.
-      gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT OMP_WAIT_POLICY=passive)
+      if(name STREQUAL "slurm")
+        # One process for all Slurm tests: its fixture starts one private cluster
+        # (scripts/slurm-local.sh) in the build tree and stops it at the end.
+        target_compile_definitions(test_slurm PRIVATE FROTH_SLURM_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/slurm-cluster")
+        add_test(NAME slurm COMMAND test_slurm)
+        set_tests_properties(slurm PROPERTIES TIMEOUT 400 RESOURCE_LOCK slurm_cluster ENVIRONMENT OMP_WAIT_POLICY=passive)
+      else()
+        # Sleeping OpenMP waits: busy-waiting threads collapse when tests share the 2 CI cores.
+        gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT OMP_WAIT_POLICY=passive)
+      endif()
     endif()
   endif()
 endforeach()

@@ -8,6 +8,8 @@ packages=(
   libeigen3-dev libsqlite3-dev sqlite3 nlohmann-json3-dev libhdf5-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
   python3 python3-h5py python3-numpy python3-matplotlib
+  # the Slurm backend's integration tests (tests/slurm, scripts/slurm-local.sh)
+  slurmctld slurmd slurm-client munge
 )
 
 missing=()

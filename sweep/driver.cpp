@@ -327,6 +327,7 @@ class SweepRun {
     max_array_size_ = static_cast<std::size_t>(slurm::max_array_size());
     for (const db::SlurmTask& task : db::campaign_slurm_tasks(database_, campaign_id_))
       tracked_[slurm::task_key(task.slurm_job_id, task.slurm_array_index)] = task;
+    // 0 workers: Slurm decides how many tasks run at once (froth status says "as Slurm array jobs").
     db::record_run_start(database_, campaign_id_, 0, slurm_options.cpus_per_task, ::getpid(), host_);
     out_ << "froth sweep " << campaign_.name << ": " << cases_.size() << " cases, " << queue.size()
          << " to submit to Slurm with " << slurm_options.cpus_per_task << " cpus per task";

@@ -69,7 +69,9 @@ std::string status_report(const db::CampaignSummary& summary, double now) {
   report << "\n  " << status_line(summary, now, std::nullopt) << "\n";
   if (summary.run_started_at) {
     report << "  last run: " << run_state(summary);
-    if (summary.run_workers) report << ", " << *summary.run_workers << " workers";
+    // The Slurm backend records 0 workers: Slurm, not the driver, decides how many tasks run.
+    if (summary.run_workers == 0) report << ", as Slurm array jobs, driver";
+    else if (summary.run_workers) report << ", " << *summary.run_workers << " workers";
     if (summary.run_host) report << " on " << *summary.run_host;
     if (summary.run_pid) report << " (pid " << *summary.run_pid << ")";
     report << "\n";

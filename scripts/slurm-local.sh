@@ -8,7 +8,8 @@
 #                                       eval "$(scripts/slurm-local.sh env)"
 #
 # DIR defaults to $FROTH_SLURM_DIR or /tmp/froth-slurm-$UID. The controller listens on
-# $FROTH_SLURM_PORT (default 6817) and slurmd on the next port. A fresh `up` clears the jobs a
+# $FROTH_SLURM_PORT (default 6817) and slurmd on the next port; $FROTH_SLURM_CPUS (2) and
+# $FROTH_SLURM_MAX_ARRAY_SIZE (1001) shape the node and the largest array. A fresh `up` clears the jobs a
 # previous cluster of DIR left behind, so an interrupted test run cannot leak jobs into the next.
 # Needs the Debian packages slurmctld, slurmd, slurm-client and munge (scripts/setup.sh installs them).
 set -euo pipefail
@@ -17,6 +18,7 @@ action=${1:-}
 dir=${2:-${FROTH_SLURM_DIR:-/tmp/froth-slurm-$(id -u)}}
 port=${FROTH_SLURM_PORT:-6817}
 cpus=${FROTH_SLURM_CPUS:-2}
+max_array_size=${FROTH_SLURM_MAX_ARRAY_SIZE:-1001}
 conf=$dir/etc/slurm.conf
 
 die() { echo "slurm-local: $*" >&2; exit 1; }
@@ -98,7 +100,7 @@ KillWait=5
 OverTimeLimit=0
 InactiveLimit=0
 SchedulerParameters=sched_interval=2
-MaxArraySize=1001
+MaxArraySize=$max_array_size
 NodeName=localhost CPUs=$cpus RealMemory=2000 State=UNKNOWN
 PartitionName=debug Nodes=localhost Default=YES MaxTime=INFINITE State=UP
 EOF

@@ -34,12 +34,18 @@ const std::string cluster_script = std::string(FROTH_SOURCE_DIR) + "/scripts/slu
 std::string cluster_command(const std::string& action) {
   // Its own ports, from the folder: two build trees testing at once do not meet.
   const int port = 20000 + static_cast<int>(std::hash<std::string>{}(cluster_dir.string()) % 10000) * 2;
-  return "FROTH_SLURM_PORT=" + std::to_string(port) + " " + cluster_script + " " + action + " " + cluster_dir.string();
+  // Arrays of at most 4 tasks: the 6-case campaign below is split into two jobs, as a big campaign
+  // is on a cluster.
+  return "FROTH_SLURM_PORT=" + std::to_string(port) + " FROTH_SLURM_MAX_ARRAY_SIZE=4 " + cluster_script + " " +
+         action + " " + cluster_dir.string();
 }
 
 class SlurmCluster : public ::testing::Environment {
  public:
   void SetUp() override {
+    // A cluster an interrupted run left behind (its jobs would hold the CPUs) is stopped first.
+    const Output stale = run_command(cluster_command("down"));
+    ASSERT_EQ(stale.code, 0) << stale.text;
     const Output up = run_command(cluster_command("up"));
     ASSERT_EQ(up.code, 0) << "the local Slurm cluster did not start (" << cluster_command("up") << "):\n" << up.text;
     ::setenv("SLURM_CONF", (cluster_dir / "etc" / "slurm.conf").c_str(), 1);
@@ -301,6 +307,9 @@ TEST(Slurm, KilledDriverRerunReattachesAndNothingRunsTwiceOrIsLost) {
   EXPECT_EQ(occurrences(again.text, "[submitted]"), 0) << "a case was submitted twice:\n" << again.text;
   EXPECT_EQ(count(db, "SELECT count(*) FROM cases WHERE status = 'done' AND attempts = 1"), 6) << again.text;
   EXPECT_EQ(count(db, "SELECT count(*) FROM results"), 6);
+  // MaxArraySize 4: a job of 4 tasks and one of 2.
+  EXPECT_EQ(count(db, "SELECT count(DISTINCT slurm_job_id) FROM cases"), 2);
+  EXPECT_EQ(count(db, "SELECT max(slurm_array_index) FROM cases"), 3);
   for (const auto& entry : fs::directory_iterator(scratch.dir / "work")) {
     if (!fs::exists(entry.path() / "case.json")) continue;
     EXPECT_EQ(occurrences(read_text(entry.path() / "log"), "---- froth slurm task"), 1) << entry.path();

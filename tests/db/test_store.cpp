@@ -5,7 +5,13 @@
 #include <filesystem>
 #include <limits>
 
+#include <sqlite3.h>
+
 #include "db/store.hpp"
+
+namespace froth::db {
+const std::vector<std::string>& migrations();  // db/schema.cpp
+}
 
 namespace fs = std::filesystem;
 using namespace froth::db;
@@ -144,4 +150,56 @@ TEST(Query, ReadOnlyQueryRefusesWritesAndRunsReads) {
   EXPECT_EQ(result.columns, (std::vector<std::string>{"case_id", "error"}));
   EXPECT_EQ(result.rows[0][0].text, "aaaa");
   EXPECT_FALSE(result.rows[0][1].text.has_value());
+}
+
+TEST(Store, SlurmTasksAndRetriesAreKeptUntilTheCaseIsQueuedAgain) {
+  const Database database(fresh_db("slurm"), OpenMode::read_write);
+  const auto campaign = record_campaign(database, {"c", "", Json::object(), std::nullopt}, two_cases());
+  mark_submitted(database, {"bbbb", "aaaa"}, "4242");
+  const auto tasks = campaign_slurm_tasks(database, campaign);
+  ASSERT_EQ(tasks.size(), 2u);
+  EXPECT_EQ(tasks[0].case_id, "bbbb");  // manifest order: the task index is the position submitted
+  EXPECT_EQ(tasks[0].slurm_array_index, 0);
+  EXPECT_EQ(tasks[1].case_id, "aaaa");
+  EXPECT_EQ(tasks[1].slurm_array_index, 1);
+  EXPECT_EQ(case_state(database, "aaaa")->slurm_job_id, std::optional<std::string>("4242"));
+  EXPECT_EQ(case_state(database, "aaaa")->status, CaseStatus::running);
+
+  mark_retry(database, "aaaa", "attempt 1: cancelled", "cancelled (Slurm CANCELLED)");
+  mark_submitted(database, {"aaaa"}, "4243");
+  mark_retry(database, "aaaa", "attempt 2: time limit", "time limit (Slurm TIMEOUT)");
+  const auto state = *case_state(database, "aaaa");
+  EXPECT_EQ(state.retries, 2);
+  EXPECT_EQ(state.attempts, 2);
+  EXPECT_EQ(state.status, CaseStatus::queued);
+  EXPECT_FALSE(state.slurm_job_id);
+  EXPECT_FALSE(state.slurm_array_index);
+  mark_queued(database, "bbbb");  // interrupted: no retry used
+  EXPECT_EQ(case_state(database, "bbbb")->retries, 0);
+  EXPECT_FALSE(case_state(database, "bbbb")->slurm_job_id);
+  EXPECT_TRUE(campaign_slurm_tasks(database, campaign).empty());
+  reset_retries(database, "aaaa");
+  EXPECT_EQ(case_state(database, "aaaa")->retries, 0);
+}
+
+TEST(Database, AVersionOneDatabaseIsMigratedToTwoKeepingItsCases) {
+  const auto path = fresh_db("version1");
+  {  // a database as froth wrote it before migration 2 existed
+    sqlite3* raw = nullptr;
+    ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+    const std::string v1 = froth::db::migrations().at(0) +
+                           "CREATE TABLE schema_version (version INTEGER PRIMARY KEY, applied_at REAL NOT NULL);"
+                           "INSERT INTO schema_version VALUES (1, 0);"
+                           "INSERT INTO cases (case_id, resolved, status, attempts) VALUES ('old1', '{}', 'done', 3);";
+    EXPECT_EQ(sqlite3_exec(raw, v1.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(raw);
+    sqlite3_close(raw);
+  }
+  const Database database(path, OpenMode::read_write);
+  EXPECT_EQ(database.schema_version(), 2);
+  const auto state = case_state(database, "old1");
+  ASSERT_TRUE(state);
+  EXPECT_EQ(state->status, CaseStatus::done);
+  EXPECT_EQ(state->attempts, 3);
+  EXPECT_EQ(state->retries, 0);
+  EXPECT_FALSE(state->slurm_job_id);
 }

@@ -1,3 +1,5 @@
+#include <cstdlib>
+#include <cmath>
 #include <iostream>
 #include <memory>
 
@@ -5,6 +7,18 @@
 #include "sweep/driver.hpp"
 
 namespace froth::cli {
+
+// CLI::PositiveNumber lets "nan" and "inf" through (they compare false with 0).
+CLI::Validator positive_finite() {
+  return CLI::Validator(
+      [](const std::string& text) -> std::string {
+        double value = 0;
+        if (!CLI::detail::lexical_cast(text, value) || !std::isfinite(value) || value <= 0)
+          return "must be a finite number > 0 (got " + text + ")";
+        return "";
+      },
+      "POSITIVE FINITE");
+}
 
 Command add_sweep_command(CLI::App& parent) {
   auto options = std::make_shared<sweep::SweepOptions>();
@@ -21,6 +35,7 @@ Command add_sweep_command(CLI::App& parent) {
   auto time_limit = std::make_shared<std::string>();
   auto memory = std::make_shared<std::string>();
   auto template_file = std::make_shared<std::string>();
+  auto max_memory = std::make_shared<std::uint64_t>(0);
   Command command;
   command.app = parent.add_subcommand(
       "sweep",
@@ -28,10 +43,16 @@ Command add_sweep_command(CLI::App& parent) {
       "of `froth run` workers (--backend local) or as Slurm array jobs (--backend slurm), record\n"
       "everything in the database. Run it again to resume (with Slurm: to reattach to the jobs it\n"
       "submitted, collect what finished and resubmit only what is missing or failed).\n"
-      "Exit status: 0 all cases done (--detach: submitted); 1 some cases failed; 2 invalid input;\n"
-      "130 interrupted.\n"
+      "One sweep per database at a time (it holds DB.lock); a case folder another sweep is computing is\n"
+      "waited for, then its result is taken over.\n"
+      "Exit status: 0 every case done (--detach: submitted); 1 some cases failed (froth status/table say\n"
+      "which and why); 2 invalid input: the campaign or an option, named by its JSON path (nothing run,\n"
+      "database untouched); 3 the sweep could not run: database in use by another sweep, not a froth\n"
+      "database or unreadable, the work folder not writable (disk full), Slurm's sbatch refused; no case is\n"
+      "recorded as failed for it, fix and rerun; 130 interrupted (SIGINT/SIGTERM): running cases re-queued\n"
+      "(Slurm tasks keep running), the same command resumes.\n"
       "Slurm example (README \"Running on a cluster\"): froth sweep campaigns/figure10-paper.json \\\n"
-      "  --backend slurm --cpus-per-task 4 --time-limit 12:00:00 --partition compute --work-dir /scratch/$USER/f10");
+      "  --backend slurm --cpus-per-task 1 --time-limit 1-00:00:00 --partition compute --work-dir /scratch/$USER/f10");
   auto* app = command.app;
   app->add_option("campaign", options->campaign_file, "campaign JSON file")->required()->check(CLI::ExistingFile);
   app->add_option("--db", options->db_path, "results database (created if missing)")->capture_default_str();
@@ -42,7 +63,11 @@ Command add_sweep_command(CLI::App& parent) {
   app->add_option("--retries", options->retries, "extra attempts for a crashed worker")->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   app->add_option("--case-timeout", *timeout, "seconds before a case is killed (counts as a crash)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_finite());
+  app->add_option("--max-memory", *max_memory,
+                  "per worker: a case whose memory estimate exceeds it is not started (e.g. 8G; default: the "
+                  "memory available when it starts)")
+      ->transform(CLI::AsSizeValue(false));
   app->add_flag("--dry-run", options->dry_run, "print the expanded cases (ids, parameters, done or not) and exit");
   app->add_flag("--retry-failed", options->retry_failed, "run cases recorded as failed again");
   app->add_option("--work-dir", *work_dir, "folder of the case folders (default: froth-work next to the db)");
@@ -73,6 +98,8 @@ Command add_sweep_command(CLI::App& parent) {
   app->add_option("--worker", *worker, "worker executable (testing): invoked as WORKER run CASE --out DIR --threads T")
       ->group("");  // advanced: hidden from --help
   command.run = [=] {
+    // Read by every `froth run` worker (as its --max-memory), also through a batch system.
+    if (*max_memory > 0) ::setenv("FROTH_MAX_MEMORY", std::to_string(*max_memory).c_str(), 1);
     options->backend = *backend == "slurm" ? sweep::BackendKind::slurm : sweep::BackendKind::local;
     options->slurm.cpus_per_task = *cpus_per_task > 0 ? *cpus_per_task : (*threads > 0 ? *threads : 1);
     if (*throttle > 0) options->slurm.throttle = *throttle;

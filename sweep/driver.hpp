@@ -5,12 +5,20 @@
 #include <iosfwd>
 #include <optional>
 
+#include "engine/exit_codes.hpp"
 #include "sweep/resolver.hpp"
 #include "sweep/slurm.hpp"
 
 namespace froth::sweep {
 
 enum class BackendKind { local, slurm };
+
+inline constexpr int exit_cases_failed = exit_failed;
+
+// The lock file beside a database, held by the driver for its run (engine/io/file_lock.hpp).
+std::filesystem::path database_lock_path(const std::filesystem::path& db_path);
+// The lock file in each case folder, held by whoever computes the case.
+inline constexpr const char* case_lock_name = "froth.lock";
 
 struct SweepOptions {
   std::filesystem::path campaign_file;
@@ -34,9 +42,10 @@ struct WorkerShape {
 // Fills the machine without oversubscribing (workers * threads <= cores) for `cases` to run.
 WorkerShape choose_worker_shape(std::optional<int> workers, std::optional<int> threads, int cores, int cases);
 
-// The process exit code: 0 all cases done (or, with --detach, submitted), 1 some failed, 2 invalid
-// input (database untouched), 130 interrupted (the same command resumes; Slurm tasks keep running
-// and the same command reattaches to them).
+// The process exit code (engine/exit_codes.hpp): 0 all cases done (with --detach: submitted); 1 some
+// cases failed; 2 invalid input (database untouched); 3 the sweep could not run (database in use by
+// another sweep, not a froth database, a write failed, sbatch refused); 130 interrupted (the same
+// command resumes; Slurm tasks keep running and the same command reattaches to them).
 int run_sweep(const SweepOptions& options, const CaseResolver& resolver, std::ostream& out, std::ostream& err);
 
 // Cores this process may use.

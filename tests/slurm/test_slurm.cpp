@@ -346,3 +346,22 @@ TEST(Slurm, DryRunPrintsTheScriptAndSlurmsVerdict) {
   EXPECT_FALSE(fs::exists(scratch.dir / "slurm.db")) << "a dry run wrote the database";
   EXPECT_EQ(run_command("squeue -h --name=froth-" + scratch.name_).text, "") << "a dry run submitted";
 }
+
+TEST(Slurm, SecondDriverOnTheDatabaseIsRefused) {
+  Scratch scratch("two");
+  const auto worker = scratch.write("worker.sh", sleeping_worker(30, false), true);
+  const auto file = scratch.write("c.json", campaign(scratch.campaign_name("two"), "0.3", 0.5));
+  const fs::path db = scratch.dir / "slurm.db";
+  const pid_t first = spawn_froth({"sweep", file.string(), "--db", db.string(), "--work-dir",
+                                   (scratch.dir / "work").string(), "--backend", "slurm", "--poll-seconds", "0.5",
+                                   "--worker", worker.string()},
+                                  scratch.dir / "first.log");
+  ASSERT_TRUE(wait_until([&] { return !text(db, "SELECT slurm_job_id FROM cases WHERE slurm_job_id IS NOT NULL").empty(); },
+                         30s))
+      << read_text(scratch.dir / "first.log");
+  const Output second = run_froth("sweep " + slurm_arguments(scratch, file) + " --worker " + worker.string());
+  EXPECT_EQ(second.code, 3) << second.text;
+  EXPECT_NE(second.text.find("in use by another froth sweep"), std::string::npos) << second.text;
+  ::kill(first, SIGKILL);
+  ::waitpid(first, nullptr, 0);
+}

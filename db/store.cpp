@@ -249,35 +249,36 @@ UPDATE cases SET status = 'running', attempts = attempts + 1, host = NULL, start
   transaction.commit();
 }
 
-void mark_queued(const Database& database, const std::string& case_id,
-                 const std::optional<std::string>& error, const std::optional<std::string>& exit_status) {
+namespace {
+
+// Back to the queue, the Slurm task forgotten; `retries_used` (0 or 1) is added to the case's count.
+void requeue(const Database& database, const std::string& case_id, const std::optional<std::string>& error,
+             const std::optional<std::string>& exit_status, int retries_used) {
   Transaction transaction(database);
   database
       .prepare(R"sql(
 UPDATE cases SET status = 'queued', queued_at = ?2, error = coalesce(?3, error),
-  exit_status = coalesce(?4, exit_status), slurm_job_id = NULL, slurm_array_index = NULL
-WHERE case_id = ?1)sql")
+  exit_status = coalesce(?4, exit_status), retries = retries + ?5, slurm_job_id = NULL,
+  slurm_array_index = NULL WHERE case_id = ?1)sql")
       .bind(1, case_id)
       .bind(2, unix_now())
       .bind(3, error)
       .bind(4, exit_status)
+      .bind(5, retries_used)
       .run();
   transaction.commit();
 }
 
+}  // namespace
+
+void mark_queued(const Database& database, const std::string& case_id,
+                 const std::optional<std::string>& error, const std::optional<std::string>& exit_status) {
+  requeue(database, case_id, error, exit_status, 0);
+}
+
 void mark_retry(const Database& database, const std::string& case_id, const std::string& error,
                 const std::string& exit_status) {
-  Transaction transaction(database);
-  database
-      .prepare(R"sql(
-UPDATE cases SET status = 'queued', queued_at = ?2, error = ?3, exit_status = ?4, retries = retries + 1,
-  slurm_job_id = NULL, slurm_array_index = NULL WHERE case_id = ?1)sql")
-      .bind(1, case_id)
-      .bind(2, unix_now())
-      .bind(3, error)
-      .bind(4, exit_status)
-      .run();
-  transaction.commit();
+  requeue(database, case_id, error, exit_status, 1);
 }
 
 void reset_retries(const Database& database, const std::string& case_id) {

@@ -250,20 +250,26 @@ class SweepRun {
 
   enum class Start { started, recovered, busy };
 
+  // The case folder's lock in a fresh folder, or none (said once per case) while another sweep holds it.
+  std::optional<FileLock> lock_case_folder(const std::string& case_id) {
+    fs::create_directories(case_dir(case_id));
+    auto lock = FileLock::try_acquire(case_dir(case_id) / case_lock_name, "froth sweep " + options_.db_path.string());
+    if (auto* held = std::get_if<FileLock>(&lock)) return std::move(*held);
+    if (!told_waiting_[case_id])
+      print_finished(case_id, "waiting",
+                     "case folder in use by " + std::get<LockHolder>(lock).describe() + "; continuing when free");
+    told_waiting_[case_id] = true;
+    return std::nullopt;
+  }
+
   // Takes the case folder's lock (refused while another sweep computes the same case there), then
   // ingests a result already there or starts a worker, which runs under the driver's lock.
   Start start(Backend& backend, const std::string& case_id) {
     const ResolvedCase& item = cases_[index_of_.at(case_id)];
     const fs::path dir = case_dir(case_id);
-    fs::create_directories(dir);
-    auto lock = FileLock::try_acquire(dir / case_lock_name, "froth sweep " + options_.db_path.string());
-    if (const auto* holder = std::get_if<LockHolder>(&lock)) {
-      if (!told_waiting_[case_id])
-        print_finished(case_id, "waiting", "case folder in use by " + holder->describe() + "; continuing when free");
-      told_waiting_[case_id] = true;
-      return Start::busy;
-    }
-    FileLock& held = case_locks_.insert_or_assign(case_id, std::get<FileLock>(std::move(lock))).first->second;
+    auto lock = lock_case_folder(case_id);
+    if (!lock) return Start::busy;
+    FileLock& held = case_locks_.insert_or_assign(case_id, std::move(*lock)).first->second;
     if (recover(case_id)) {
       case_locks_.erase(case_id);
       return Start::recovered;
@@ -508,14 +514,8 @@ class SweepRun {
   Start prepare_case_folder(const std::string& case_id) {
     const ResolvedCase& item = cases_[index_of_.at(case_id)];
     const fs::path dir = case_dir(case_id);
-    fs::create_directories(dir);
-    auto lock = FileLock::try_acquire(dir / case_lock_name, "froth sweep " + options_.db_path.string());
-    if (const auto* holder = std::get_if<LockHolder>(&lock)) {
-      if (!told_waiting_[case_id])
-        print_finished(case_id, "waiting", "case folder in use by " + holder->describe() + "; submitted when free");
-      told_waiting_[case_id] = true;
-      return Start::busy;
-    }
+    const auto lock = lock_case_folder(case_id);
+    if (!lock) return Start::busy;
     if (recover(case_id)) return Start::recovered;
     fs::remove(dir / "result.json");  // never mistake an earlier attempt's files for this one's
     fs::remove(dir / slurm::task_end_file);

@@ -24,6 +24,7 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using froth::testing::run_command;
 using froth::testing::run_froth;
+using froth::testing::spawn_froth;
 using Output = froth::testing::CommandOutput;
 
 namespace {
@@ -97,22 +98,6 @@ std::string sleeping_worker(double seconds, bool first_attempt_only) {
          (first_attempt_only ? "if [ ! -f \"$out/slept\" ]; then touch \"$out/slept\"; sleep " + std::to_string(seconds) + "; fi\n"
                              : "touch \"$out/slept\"; sleep " + std::to_string(seconds) + "\n") +
          "exec " + FROTH_BINARY + " \"$@\"\n";
-}
-
-pid_t spawn_froth(const std::vector<std::string>& arguments, const fs::path& log) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    std::freopen(log.c_str(), "w", stdout);
-    std::freopen(log.c_str(), "a", stderr);
-    std::vector<std::string> args = {FROTH_BINARY};
-    args.insert(args.end(), arguments.begin(), arguments.end());
-    std::vector<char*> argv;
-    for (auto& arg : args) argv.push_back(arg.data());
-    argv.push_back(nullptr);
-    ::execv(FROTH_BINARY, argv.data());
-    ::_exit(127);
-  }
-  return pid;
 }
 
 // The exit code of a spawned froth, or -1 if it is still running after `limit`.

@@ -62,22 +62,7 @@ std::string campaign(const std::string& name, const std::string& phis) {
 
 using Output = froth::testing::CommandOutput;
 using froth::testing::run_froth;
-
-pid_t spawn_froth(const std::vector<std::string>& arguments, const fs::path& log) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    std::freopen(log.c_str(), "w", stdout);
-    std::freopen(log.c_str(), "a", stderr);
-    std::vector<std::string> args = {FROTH_BINARY};
-    args.insert(args.end(), arguments.begin(), arguments.end());
-    std::vector<char*> argv;
-    for (auto& arg : args) argv.push_back(arg.data());
-    argv.push_back(nullptr);
-    ::execv(FROTH_BINARY, argv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
+using froth::testing::spawn_froth;
 
 long count(const fs::path& db, const std::string& sql) {
   const froth::db::Database database(db, froth::db::OpenMode::read_only);

@@ -215,10 +215,12 @@ exit "$code"
 void require_slurm_commands() {
   for (const char* command : {"sbatch", "squeue", "scontrol"}) {
     const ProgramOutput output = run_program({command, "--version"});
-    if (output.code != 0)
+    if (output.code == 127 && output.text.empty())
       throw SlurmError(std::string(command) +
-                       " cannot be run here: run froth sweep --backend slurm on a Slurm login node (the Debian "
+                       " not found: run froth sweep --backend slurm on a Slurm login node (the Debian "
                        "package slurm-client provides the commands)");
+    if (output.code != 0)
+      throw SlurmError(std::string(command) + " --version failed (is SLURM_CONF right?): " + trimmed(output.text));
   }
 }
 

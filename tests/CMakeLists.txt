@@ -1,6 +1,9 @@
 # One GoogleTest executable per folder of tests/ (test_<folder>), so each part builds on its own.
 find_package(GTest REQUIRED)
 include(GoogleTest)
+# Stock LAMMPS (Debian `lammps`, scripts/setup.sh) is the independent reference of tests/lammps. Not
+# found: the path reads ...-NOTFOUND and those tests fail saying so (no silent skip).
+find_program(FROTH_LAMMPS_EXECUTABLE NAMES lmp lmp_serial lmp_stable DOC "stock LAMMPS binary for tests/lammps")
 file(GLOB test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${test_dirs})
   if(IS_DIRECTORY ${dir})
@@ -10,7 +13,8 @@ foreach(dir ${test_dirs})
       add_executable(test_${name} ${sources})
       target_link_libraries(test_${name} PRIVATE froth_engine froth_db froth_sweep GTest::gtest_main)
       target_compile_definitions(test_${name} PRIVATE
-        FROTH_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FROTH_BINARY="$<TARGET_FILE:froth>")
+        FROTH_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FROTH_BINARY="$<TARGET_FILE:froth>"
+        FROTH_LAMMPS="${FROTH_LAMMPS_EXECUTABLE}")
       add_dependencies(test_${name} froth)
       if(name STREQUAL "slurm")
         # One process for all Slurm tests: its fixture starts one private cluster

@@ -13,6 +13,8 @@ packages=(
   # python3-mdanalysis 17 MB; lammps with its library and data 66 MB; python3-paraview with
   # paraview 540 MB (plus shared Qt/VTK/MPI libraries): the largest part of a fresh CI setup.
   python3-mdanalysis lammps python3-paraview
+  # the Slurm backend's integration tests (tests/slurm, scripts/slurm-local.sh)
+  slurmctld slurmd slurm-client munge
 )
 
 missing=()

@@ -7,8 +7,11 @@
 
 #include "engine/exit_codes.hpp"
 #include "sweep/resolver.hpp"
+#include "sweep/slurm.hpp"
 
 namespace froth::sweep {
+
+enum class BackendKind { local, slurm };
 
 inline constexpr int exit_cases_failed = exit_failed;
 
@@ -28,6 +31,8 @@ struct SweepOptions {
   bool retry_failed = false;                // re-queue cases recorded as failed
   std::optional<std::filesystem::path> worker;    // default: this executable
   std::optional<std::filesystem::path> work_dir;  // default: froth-work next to the database
+  BackendKind backend = BackendKind::local;
+  slurm::SlurmOptions slurm;                      // with backend slurm
 };
 
 struct WorkerShape {
@@ -37,9 +42,10 @@ struct WorkerShape {
 // Fills the machine without oversubscribing (workers * threads <= cores) for `cases` to run.
 WorkerShape choose_worker_shape(std::optional<int> workers, std::optional<int> threads, int cores, int cases);
 
-// The process exit code (engine/exit_codes.hpp): 0 all cases done; 1 some cases failed; 2 invalid input
-// (database untouched); 3 the sweep could not run (database in use by another sweep, not a froth
-// database, a write failed); 130 interrupted (the same command resumes).
+// The process exit code (engine/exit_codes.hpp): 0 all cases done (with --detach: submitted); 1 some
+// cases failed; 2 invalid input (database untouched); 3 the sweep could not run (database in use by
+// another sweep, not a froth database, a write failed, sbatch refused); 130 interrupted (the same
+// command resumes; Slurm tasks keep running and the same command reattaches to them).
 int run_sweep(const SweepOptions& options, const CaseResolver& resolver, std::ostream& out, std::ostream& err);
 
 // Cores this process may use.

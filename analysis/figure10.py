@@ -28,6 +28,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 FACET_KEYS = ("model.preset", "flow.shear_rate")
+PANEL_KEYS = ("particles.kind", "model.lj.epsilon", "model.lj.sigma")
 
 
 class Curve:
@@ -105,10 +106,12 @@ def curves_from_results(db, campaign_id, fit_x):
     cases = [(flatten(json.loads(user)), float(lookup(json.loads(resolved), fit_x)), eta) for user, resolved, eta in rows]
     keys = sorted({k for flat, *_ in cases for k in flat} - {fit_x, "seed"})
     varying = [k for k in keys if len({flat.get(k) for flat, *_ in cases}) > 1]
-    groups = {}
+    groups, keys_of = {}, {}
     for flat, x, eta in cases:
         label = " ".join(f"{k.split('.')[-1]}={flat.get(k, '-')}".replace('"', "") for k in varying) or "all"
         groups.setdefault(label, {}).setdefault(x, []).append(eta)
+        # The curve keys the panels are split by (kind, preset, shear rate, LJ pair), as stored curves carry.
+        keys_of[label] = {k: json.loads(v) for k, v in flat.items() if k in varying or k in PANEL_KEYS}
     curves = []
     for label, by_x in sorted(groups.items()):
         points = []
@@ -116,7 +119,7 @@ def curves_from_results(db, campaign_id, fit_x):
             etas = np.array(by_x[x])
             points.append((x, float(etas.mean()), float(np.std(etas, ddof=1) / np.sqrt(len(etas))) if len(etas) > 1 else None))
         x, y, e = point_columns(points)
-        curves.append(Curve(label, {}, x, y, e, quadratic_through_one(x, y)))
+        curves.append(Curve(label, keys_of[label], x, y, e, quadratic_through_one(x, y)))
     return curves
 
 
@@ -133,7 +136,9 @@ def short_label(curve, facet_key):
     """The curve's label without the facet's own words (preset and shear rate name the row)."""
     words = curve.label.split()
     drop = {str(v) for _, v in facet_key} | {f"shear_rate={v:g}" for k, v in facet_key if k == "flow.shear_rate"}
-    return " ".join(w for w in words if w not in drop) or curve.label
+    # The time step follows the shear rate (gdot dt fixed), so it names the row too.
+    prefixes = ("preset=", "shear_rate=", "dt=")
+    return " ".join(w for w in words if w not in drop and not w.startswith(prefixes)) or curve.label
 
 
 def draw_curve(axes, curve, colour, label):

@@ -5,8 +5,9 @@
 
 A rung is one value of the campaign's `model` axis (campaigns/errata-ladder.json): the published preset,
 one erratum repaired on its own, or several cumulatively, up to the corrected preset. Per kind, shear
-rate and phi it prints eta_r of every rung, its difference from the published rung, and that difference
-as a share of the whole published-to-corrected gap (negative: the repair raises eta_r). Failed rungs
+rate and phi it prints eta_r of every rung, its difference from the first rung (published), and that
+difference as a share of the whole gap from the first rung to the last (corrected; negative: the other
+way). Failed rungs
 are named with their reason.
 """
 import argparse
@@ -69,11 +70,13 @@ def main():
     for key in sorted(groups, key=lambda k: (k[0], -k[1], k[2])):
         kind, rate, phi = key
         entries = sorted(groups[key])
-        published = next((e for e in entries if e[1] == "published"), None)
-        corrected = next((e for e in entries if e[1] == "corrected"), None)
+        # The first rung is where the ladder starts (the published model, or the first one that runs),
+        # the last where it ends (the corrected preset).
+        published = next((e for e in entries if e[0] == 0), None)
+        corrected = next((e for e in entries if e[0] == len(sweeps[0]["model"]) - 1), None)
         gap = (corrected[4] - published[4]) if published and corrected and published[4] and corrected[4] else None
         print(f"\n**{kind}s, shear rate {rate:g}, phi {phi:g}**\n")
-        print("| rung | eta_r | minus published | share of the gap |")
+        print("| rung | eta_r | minus the first rung | share of the gap |")
         print("|---|---|---|---|")
         for _, name, status, error, eta, err in entries:
             if eta is None:

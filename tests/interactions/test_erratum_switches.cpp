@@ -23,20 +23,23 @@ void expect_same_coefficients(const LubricationModel& a, const LubricationModel&
   }
 }
 
+// A sphere model with every switch set: the lever and both terms in `form`'s shape.
+Case every_switch(const std::string& model, const std::string& lever, const std::string& form) {
+  Case c = testing::sphere_case(model);
+  c.model.lever_arm = lever;
+  c.model.sphere_slide = form;
+  c.model.sphere_pump = form;
+  return c;
+}
+
 TEST(ErratumSwitches, PublishedSpheresWithEveryErratumRepairedAreFull) {
-  Case repaired = testing::sphere_case("published");
-  repaired.model.lever_arm = "midpoint";
-  repaired.model.sphere_slide = "full";
-  repaired.model.sphere_pump = "full";
-  expect_same_coefficients(*make_lubrication_model(repaired), *make_lubrication_model(testing::sphere_case("full")));
+  expect_same_coefficients(*make_lubrication_model(every_switch("published", "midpoint", "full")),
+                           *make_lubrication_model(testing::sphere_case("full")));
 }
 
 TEST(ErratumSwitches, FullSpheresWithEveryErratumMadeArePublished) {
-  Case broken = testing::sphere_case("full");
-  broken.model.lever_arm = "contact";
-  broken.model.sphere_slide = "published";
-  broken.model.sphere_pump = "published";
-  expect_same_coefficients(*make_lubrication_model(broken), *make_lubrication_model(testing::sphere_case("published")));
+  expect_same_coefficients(*make_lubrication_model(every_switch("full", "contact", "published")),
+                           *make_lubrication_model(testing::sphere_case("published")));
 }
 
 TEST(ErratumSwitches, EachSwitchChangesOnlyItsOwnTerm) {

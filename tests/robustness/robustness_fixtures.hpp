@@ -8,6 +8,7 @@
 #include <string>
 
 #include "tests/common/run_froth.hpp"
+#include "tests/common/scratch_dir.hpp"
 
 namespace froth::robustness {
 
@@ -16,23 +17,11 @@ using froth::testing::CommandOutput;
 using froth::testing::run_command;
 using froth::testing::run_froth;
 
-struct Scratch {
-  fs::path dir;
-  explicit Scratch(const std::string& name)
-      : dir(fs::temp_directory_path() / ("froth_test_robust_" + std::to_string(::getpid()) + "_" + name)) {
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
+struct Scratch : froth::testing::ScratchDir {
+  explicit Scratch(const std::string& name) : ScratchDir("froth_test_robust_", name) {}
+  // Unmounted before the base removes the folder.
   ~Scratch() {
     for (const fs::path& mount_point : mounts) ::umount2(mount_point.c_str(), MNT_DETACH);
-    fs::remove_all(dir);
-  }
-  fs::path write(const std::string& name, const std::string& text, bool executable = false) const {
-    const fs::path path = dir / name;
-    fs::create_directories(path.parent_path());
-    std::ofstream(path) << text;
-    if (executable) fs::permissions(path, fs::perms::owner_all, fs::perm_options::add);
-    return path;
   }
   // A tmpfs of `size` (e.g. "64k") at DIR/name; empty string when this process may not mount.
   std::string mount_tmpfs(const std::string& name, const std::string& size) {

@@ -19,6 +19,7 @@
 
 #include "db/store.hpp"
 #include "tests/common/run_froth.hpp"
+#include "tests/common/scratch_dir.hpp"
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
@@ -59,23 +60,10 @@ class SlurmCluster : public ::testing::Environment {
 
 const auto* const cluster = ::testing::AddGlobalTestEnvironment(new SlurmCluster);
 
-struct Scratch {
-  fs::path dir;
-  explicit Scratch(const std::string& name)
-      : dir(fs::temp_directory_path() / ("froth_test_slurm_" + std::to_string(::getpid()) + "_" + name)) {
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~Scratch() {
-    run_command("scancel --name=froth-" + name_ + " 2>/dev/null");
-    fs::remove_all(dir);
-  }
-  fs::path write(const std::string& file, const std::string& text, bool executable = false) const {
-    const fs::path path = dir / file;
-    std::ofstream(path) << text;
-    if (executable) fs::permissions(path, fs::perms::owner_all, fs::perm_options::add);
-    return path;
-  }
+struct Scratch : froth::testing::ScratchDir {
+  explicit Scratch(const std::string& name) : ScratchDir("froth_test_slurm_", name) {}
+  // The test's jobs are cancelled before the base removes their folders.
+  ~Scratch() { run_command("scancel --name=froth-" + name_ + " 2>/dev/null"); }
   // The campaign name, unique per test program: its jobs are told apart by name.
   std::string campaign_name(const std::string& base) {
     name_ = base + "-" + std::to_string(::getpid());

@@ -13,27 +13,16 @@
 
 #include "db/store.hpp"
 #include "tests/common/run_froth.hpp"
+#include "tests/common/scratch_dir.hpp"
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
 namespace {
 
-struct Scratch {
-  fs::path dir;
-  explicit Scratch(const std::string& name)
-      : dir(fs::temp_directory_path() / ("froth_test_sweep_" + std::to_string(::getpid()) + "_" + name)) {
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~Scratch() { fs::remove_all(dir); }
+struct Scratch : froth::testing::ScratchDir {
+  explicit Scratch(const std::string& name) : ScratchDir("froth_test_sweep_", name) {}
   fs::path db() const { return dir / "t.db"; }
-  fs::path write(const std::string& name, const std::string& text, bool executable = false) const {
-    const fs::path path = dir / name;
-    std::ofstream(path) << text;
-    if (executable) fs::permissions(path, fs::perms::owner_all, fs::perm_options::add);
-    return path;
-  }
 };
 
 // The fake worker: reads phi from case.json, writes result.json (atomically) with eta_r = 1 + 2.5 phi.

@@ -61,11 +61,15 @@ std::string cache_mismatch(const InitialConfiguration& cached, const Configurati
   return "";
 }
 
+std::filesystem::path cache_file_of(const std::string& key, const std::string& cache_dir) {
+  return std::filesystem::path(cache_dir) / (key + ".h5");
+}
+
 StartingPositions built(const Case& c, const std::string& cache_dir) {
   const ConfigurationRequest request = request_for(c);
   if (cache_dir.empty()) return from_configuration(build_configuration(request), {{"source", "built"}});
   const std::string key = configuration_cache_key(request);
-  const std::filesystem::path cached = std::filesystem::path(cache_dir) / (key + ".h5");
+  const std::filesystem::path cached = cache_file_of(key, cache_dir);
   if (std::filesystem::exists(cached)) {
     std::string problem;
     try {
@@ -101,6 +105,11 @@ StartingPositions starting_positions(const Case& c, const std::string& config_ca
     return from_configuration(read_initial_configuration(*c.particles.from),
                               {{"source", "file"}, {"file", *c.particles.from}});
   return built(c, config_cache_dir);
+}
+
+std::optional<std::filesystem::path> configuration_cache_file(const Case& c, const std::string& config_cache_dir) {
+  if (!c.particles.positions.empty() || c.particles.from) return std::nullopt;
+  return cache_file_of(configuration_cache_key(request_for(c)), config_cache_dir);
 }
 
 }  // namespace froth

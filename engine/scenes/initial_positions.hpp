@@ -1,6 +1,8 @@
 #pragma once
 // Where a scene's starting positions come from (physics.md 13): inline `positions`, a configuration
 // file (`from`), or a configuration built from phi and count/box+replicate (cached by its parameters).
+#include <filesystem>
+#include <optional>
 #include <string>
 
 #include "engine/case/case.hpp"
@@ -14,5 +16,9 @@ struct StartingPositions {
 };
 
 StartingPositions starting_positions(const Case& c, const std::string& config_cache_dir);
+
+// The file of `config_cache_dir` the case's built configuration is read from or written to; none when
+// its positions are given (inline or `from`). Whether it exists says if the case will build one.
+std::optional<std::filesystem::path> configuration_cache_file(const Case& c, const std::string& config_cache_dir);
 
 }  // namespace froth

@@ -53,9 +53,12 @@ std::optional<std::int64_t> cgroup_available() {
 
 }  // namespace
 
+std::int64_t estimated_memory_bytes(std::int64_t particle_count) {
+  return fixed_bytes + bytes_per_particle * std::max<std::int64_t>(particle_count, 0);
+}
+
 std::int64_t estimated_memory_bytes(const Case& c) {
-  const std::int64_t count = c.particles.count.value_or(static_cast<int>(c.particles.positions.size()));
-  return fixed_bytes + bytes_per_particle * std::max<std::int64_t>(count, 0);
+  return estimated_memory_bytes(c.particles.count.value_or(static_cast<int>(c.particles.positions.size())));
 }
 
 std::optional<std::int64_t> available_memory_bytes() {

@@ -13,6 +13,9 @@
 namespace froth {
 
 std::int64_t estimated_memory_bytes(const Case& c);
+// The same for a case of `particle_count` particles (the formula depends on nothing else): what
+// `froth sweep --dry-run` prints for a case before it runs (sweep/cost_model.cpp).
+std::int64_t estimated_memory_bytes(std::int64_t particle_count);
 
 // What this process may still allocate: the smaller of MemAvailable (/proc/meminfo) and the cgroup's
 // memory.max minus memory.current, or nothing when neither can be read.

@@ -126,7 +126,12 @@ Database::Database(const std::filesystem::path& path, OpenMode mode) : mode_(mod
   try {
     if (mode == OpenMode::read_only) {
       execute("PRAGMA query_only = 1");
-      if (schema_version() == 0) throw DbError(path.string() + " is not a froth database");
+      const int version = schema_version();
+      if (version == 0) throw DbError(path.string() + " is not a froth database");
+      // An older schema is read as it is (db/store.cpp): reading never migrates.
+      if (version > current_schema_version())
+        throw DbError(path.string() + " has schema version " + std::to_string(version) + ", newer than this froth reads (" +
+                      std::to_string(current_schema_version()) + "): use the froth that wrote it, or a newer one");
     } else {
       refuse_foreign_database(path);
       execute("PRAGMA journal_mode = WAL");

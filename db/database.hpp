@@ -67,7 +67,9 @@ enum class OpenMode { read_write, read_only };
 class Database {
  public:
   // read_write creates the file, enables WAL and migrates to the current schema; read_only requires an
-  // existing database and refuses any statement that would write.
+  // existing database and refuses any statement that would write. A database of an older schema is
+  // read as it is (never migrated: db/store.cpp reads what later migrations added as its defaults);
+  // one of a newer schema is refused.
   Database(const std::filesystem::path& path, OpenMode mode);
   Database(const Database&) = delete;
   Database& operator=(const Database&) = delete;

@@ -184,7 +184,12 @@ std::vector<std::string> campaign_names(const Database& database) {
 
 namespace {
 
-constexpr const char* case_state_columns = "c.case_id, c.status, c.attempts, c.retries, c.slurm_job_id, c.slurm_array_index";
+// The columns of migration 2 (retries, the Slurm task) read as their defaults from a database still at
+// schema 1: read-only commands (status, --dry-run) never migrate, and such a database has neither.
+std::string case_state_columns(const Database& database) {
+  return database.schema_version() >= 2 ? "c.case_id, c.status, c.attempts, c.retries, c.slurm_job_id, c.slurm_array_index"
+                                        : "c.case_id, c.status, c.attempts, 0, NULL, NULL";
+}
 
 CaseState case_state_of(const Statement& row) {
   return {row.text(0), case_status_from_string(row.text(1)), static_cast<int>(row.integer(2)),
@@ -194,7 +199,7 @@ CaseState case_state_of(const Statement& row) {
 }  // namespace
 
 std::vector<CaseState> campaign_case_states(const Database& database, std::int64_t campaign_id) {
-  auto select = database.prepare(std::string("SELECT ") + case_state_columns + R"sql(
+  auto select = database.prepare("SELECT " + case_state_columns(database) + R"sql(
 FROM campaign_cases m JOIN cases c USING (case_id) WHERE m.campaign_id = ? ORDER BY m.position)sql");
   select.bind(1, campaign_id);
   std::vector<CaseState> states;
@@ -203,13 +208,14 @@ FROM campaign_cases m JOIN cases c USING (case_id) WHERE m.campaign_id = ? ORDER
 }
 
 std::optional<CaseState> case_state(const Database& database, const std::string& case_id) {
-  auto select = database.prepare(std::string("SELECT ") + case_state_columns + " FROM cases c WHERE case_id = ?");
+  auto select = database.prepare("SELECT " + case_state_columns(database) + " FROM cases c WHERE case_id = ?");
   select.bind(1, case_id);
   if (!select.step()) return std::nullopt;
   return case_state_of(select);
 }
 
 std::vector<SlurmTask> campaign_slurm_tasks(const Database& database, std::int64_t campaign_id) {
+  if (database.schema_version() < 2) return {};  // before the Slurm backend: no case went to Slurm
   auto select = database.prepare(R"sql(
 SELECT c.case_id, c.slurm_job_id, c.slurm_array_index FROM campaign_cases m JOIN cases c USING (case_id)
 WHERE m.campaign_id = ? AND c.status = 'running' AND c.slurm_job_id IS NOT NULL
@@ -389,7 +395,9 @@ std::vector<CaseOutcome> campaign_outcomes(const Database& database, std::int64_
   auto select = database.prepare(R"sql(
 SELECT c.case_id, m.user_case, c.resolved, m.sweep_index, m.replica, c.status, r.eta_r, r.eta_r_stderr,
   c.error, r.cpu_seconds, r.wall_seconds, r.steps, r.solver_iterations_mean,
-  json_extract(r.result, '$.solver.iterations_total')  -- from the JSON: no migration, old files still read
+  -- from the JSON: no migration, old files still read
+  json_extract(r.result, '$.solver.iterations_total'), r.setup_seconds,
+  json_extract(r.result, '$.configuration.source')
 FROM campaign_cases m JOIN cases c USING (case_id) LEFT JOIN results r USING (case_id)
 WHERE m.campaign_id = ? ORDER BY m.position)sql");
   select.bind(1, campaign_id);
@@ -410,9 +418,18 @@ WHERE m.campaign_id = ? ORDER BY m.position)sql");
     outcome.steps = select.optional_real(11);
     outcome.solver_iterations_mean = select.optional_real(12);
     outcome.solver_iterations_total = select.optional_real(13);
+    outcome.setup_seconds = select.optional_real(14);
+    outcome.configuration_source = select.optional_text(15);
     outcomes.push_back(std::move(outcome));
   }
   return outcomes;
+}
+
+std::optional<MeasuredCost> measured_cost(const Database& database, const std::string& case_id) {
+  auto select = database.prepare("SELECT cpu_seconds, wall_seconds, setup_seconds FROM results WHERE case_id = ?");
+  select.bind(1, case_id);
+  if (!select.step()) return std::nullopt;
+  return MeasuredCost{select.optional_real(0), select.optional_real(1), select.optional_real(2)};
 }
 
 void store_curves(const Database& database, std::int64_t campaign_id, const std::vector<Curve>& curves) {

@@ -203,3 +203,60 @@ TEST(Database, AVersionOneDatabaseIsMigratedToTwoKeepingItsCases) {
   EXPECT_EQ(state->retries, 0);
   EXPECT_FALSE(state->slurm_job_id);
 }
+
+namespace {
+
+// A database as froth wrote it before migration 2 existed, with one case of one campaign.
+void write_schema_one(const fs::path& path) {
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+  const std::string v1 = froth::db::migrations().at(0) +
+                         "CREATE TABLE schema_version (version INTEGER PRIMARY KEY, applied_at REAL NOT NULL);"
+                         "INSERT INTO schema_version VALUES (1, 0);"
+                         "INSERT INTO campaigns (campaign_id, name, definition, created_at) VALUES (1, 'old', '{}', 0);"
+                         "INSERT INTO cases (case_id, resolved, status, attempts) VALUES ('old1', '{}', 'running', 2);"
+                         "INSERT INTO campaign_cases VALUES (1, 'old1', 0, 0, 0, '{}');";
+  EXPECT_EQ(sqlite3_exec(raw, v1.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(raw);
+  sqlite3_close(raw);
+}
+
+}  // namespace
+
+TEST(Database, ReadOnlyReadsASchemaOneDatabaseAsItIsWithoutMigrating) {
+  const auto path = fresh_db("readonly_version1");
+  write_schema_one(path);
+  {
+    const Database database(path, OpenMode::read_only);
+    EXPECT_EQ(database.schema_version(), 1);
+    const auto state = case_state(database, "old1");
+    ASSERT_TRUE(state);
+    EXPECT_EQ(state->status, CaseStatus::running);
+    EXPECT_EQ(state->attempts, 2);
+    EXPECT_EQ(state->retries, 0);         // the column of migration 2, as its default
+    EXPECT_FALSE(state->slurm_job_id);    // schema 1 had no Slurm backend
+    EXPECT_EQ(campaign_case_states(database, 1).size(), 1u);
+    EXPECT_TRUE(campaign_slurm_tasks(database, 1).empty());
+    EXPECT_EQ(campaign_summaries(database).at(0).running, 1);
+  }
+  EXPECT_EQ(Database(path, OpenMode::read_only).schema_version(), 1);  // still: reading never migrates
+}
+
+TEST(Database, ReadOnlyRefusesANewerSchemaNamingBothVersions) {
+  const auto path = fresh_db("readonly_newer");
+  { const Database database(path, OpenMode::read_write); }
+  {
+    sqlite3* raw = nullptr;
+    ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+    EXPECT_EQ(sqlite3_exec(raw, "INSERT INTO schema_version VALUES (99, 0)", nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(raw);
+  }
+  try {
+    const Database database(path, OpenMode::read_only);
+    FAIL() << "a database of schema 99 was opened";
+  } catch (const DbError& error) {
+    EXPECT_NE(std::string(error.what()).find("has schema version 99, newer than this froth reads (" +
+                                             std::to_string(current_schema_version()) + ")"),
+              std::string::npos)
+        << error.what();
+  }
+}

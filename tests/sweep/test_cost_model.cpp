@@ -1,0 +1,244 @@
+// The cost model (sweep/cost_model.cpp) and its reports (sweep/cost_report.cpp): how the estimate
+// scales with what a case asks for, and how the dry run and status add it up.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "engine/scenes/memory_estimate.hpp"
+#include "sweep/cost_report.hpp"
+
+using froth::Case;
+using froth::Json;
+using froth::sweep::CaseCost;
+using froth::sweep::CaseCostLine;
+using froth::sweep::estimate_case_cost;
+
+namespace {
+
+// A Figure 10 study case: N 1000, strain 10 at gdot dt 0.002 (5000 steps), tolerance 1e-4.
+Json shear_case(const std::string& kind = "bubble", double phi = 0.3, int count = 1000) {
+  return {{"scene", "shear"},
+          {"particles", {{"kind", kind}, {"count", count}, {"phi", phi}}},
+          {"run", {{"dt", 0.002}, {"strain", 10}, {"steady_from", 2}}},
+          {"solver", {{"tolerance", 1e-4}}}};
+}
+
+Json with(Json user_case, const std::string& section, const std::string& key, const Json& value) {
+  user_case[section][key] = value;
+  return user_case;
+}
+
+CaseCost cost_of(const Json& user_case, bool cached = true) {
+  return estimate_case_cost(froth::load_case(user_case), cached);
+}
+
+}  // namespace
+
+TEST(CostModel, DoublingTheParticlesAboutDoublesTheCost) {
+  for (const char* kind : {"bubble", "sphere"}) {
+    const double one = cost_of(shear_case(kind, 0.3, 1000)).cpu_seconds;
+    const double two = cost_of(shear_case(kind, 0.3, 2000)).cpu_seconds;
+    const double eight = cost_of(shear_case(kind, 0.3, 8000)).cpu_seconds;
+    // Linear with a slow cache term (bench/README.md: exponent 1.02-1.16 from 1000 to 64000).
+    EXPECT_GT(two / one, 1.95) << kind;
+    EXPECT_LT(two / one, 2.3) << kind;
+    EXPECT_GT(std::log(eight / one) / std::log(8.0), 1.0) << kind;
+    EXPECT_LT(std::log(eight / one) / std::log(8.0), 1.2) << kind;
+  }
+}
+
+TEST(CostModel, DenserSuspensionsCostMorePerStep) {
+  for (const char* kind : {"bubble", "sphere"}) {
+    double previous = 0;
+    for (const double phi : {0.1, 0.2, 0.3, 0.4, 0.5}) {
+      const CaseCost cost = cost_of(shear_case(kind, phi));
+      EXPECT_GT(cost.cpu_seconds, previous) << kind << " phi " << phi;
+      previous = cost.cpu_seconds;
+    }
+    // More pairs per particle: the per-particle cost at phi 0.5 is several times that at 0.1.
+    EXPECT_GT(cost_of(shear_case(kind, 0.5)).cpu_seconds / cost_of(shear_case(kind, 0.1)).cpu_seconds, 2.5) << kind;
+  }
+}
+
+TEST(CostModel, MidpointCostsTwoEulerStepsAndInertialAFractionOfOne) {
+  for (const char* kind : {"bubble", "sphere"}) {
+    const double euler = cost_of(shear_case(kind)).cpu_seconds;
+    const double midpoint = cost_of(with(shear_case(kind), "run", "integrator", "midpoint")).cpu_seconds;
+    const double inertial = cost_of(with(shear_case(kind), "run", "integrator", "inertial")).cpu_seconds;
+    EXPECT_NEAR(midpoint / euler, 2.0, 0.05) << kind;  // two evaluations and solves per step
+    EXPECT_GT(inertial / euler, 0.15) << kind;          // no solve (bench/README.md: 0.26 x euler)
+    EXPECT_LT(inertial / euler, 0.4) << kind;
+    EXPECT_EQ(cost_of(with(shear_case(kind), "run", "integrator", "inertial")).iterations_per_solve, 0) << kind;
+  }
+}
+
+TEST(CostModel, CostIsLinearInTheStepsTheStrainAndTimeStepGive) {
+  const CaseCost base = cost_of(shear_case());
+  EXPECT_EQ(base.steps, 5000);  // strain / (shear_rate dt), as the shear scene counts them
+  const CaseCost longer = cost_of(with(shear_case(), "run", "strain", 20));
+  EXPECT_EQ(longer.steps, 10000);
+  EXPECT_NEAR(longer.cpu_seconds / base.cpu_seconds, 2.0, 1e-9);
+  const CaseCost slower_flow = cost_of(with(with(shear_case(), "flow", "shear_rate", 0.05), "run", "dt", 0.04));
+  EXPECT_EQ(slower_flow.steps, 5000);  // gdot dt the same: the same steps, the same cost
+  EXPECT_NEAR(slower_flow.cpu_seconds, base.cpu_seconds, 1e-9 * base.cpu_seconds);
+}
+
+TEST(CostModel, TighterToleranceMeansMoreIterationsAndMoreCost) {
+  for (const char* kind : {"bubble", "sphere"}) {
+    const CaseCost loose = cost_of(shear_case(kind));
+    const CaseCost tight = cost_of(with(shear_case(kind), "solver", "tolerance", 1e-6));
+    // About 9 -> 19 iterations per solve from 1e-4 to 1e-6 (issue 18's profile).
+    EXPECT_NEAR(tight.iterations_per_solve / loose.iterations_per_solve, 19.0 / 9.0, 0.01) << kind;
+    EXPECT_GT(tight.cpu_seconds, loose.cpu_seconds * 1.1) << kind;
+    const CaseCost capped = cost_of(with(with(shear_case(kind), "solver", "tolerance", 1e-12), "solver", "max_iterations", 5));
+    EXPECT_EQ(capped.iterations_per_solve, 5) << kind;  // never more than the solver may take
+  }
+}
+
+TEST(CostModel, IterationsFollowTheMeasuredLinesOfTheCampaigns) {
+  // solver.iterations_mean of the Figure 10 study at tolerance 1e-4 (figure10.db): exact bubbles
+  // 3.9-4.2 at phi 0.1 and 7.9 at 0.5; published (doubled squeeze) 5.2 and 11.0; full spheres 6.4, 12.5.
+  const auto iterations = [](const Json& user_case) { return froth::sweep::estimated_iterations(froth::load_case(user_case)); };
+  const Json published = with(shear_case(), "model", "preset", "published");
+  EXPECT_NEAR(iterations(shear_case("bubble", 0.1)), 4.0, 0.6);
+  EXPECT_NEAR(iterations(shear_case("bubble", 0.5)), 7.9, 0.8);
+  EXPECT_NEAR(iterations(with(published, "particles", "phi", 0.1)), 5.2, 0.6);
+  EXPECT_NEAR(iterations(with(published, "particles", "phi", 0.5)), 11.0, 1.1);
+  EXPECT_NEAR(iterations(shear_case("sphere", 0.1)), 6.4, 0.7);
+  EXPECT_NEAR(iterations(shear_case("sphere", 0.5)), 12.5, 1.3);
+}
+
+TEST(CostModel, AFigureTenCaseCostsWhatTheStudyMeasured) {
+  // figure10.db, 2026-12-16: exact bubbles N 1000, 5000 steps took 1.0-1.1 us per particle-step at
+  // phi 0.3 (5.0-5.6 s) and 1.7-2.0 at phi 0.5 (8.5-9.8 s); full spheres 1.0-1.3 and 1.9-2.3.
+  EXPECT_NEAR(cost_of(shear_case("bubble", 0.3)).cpu_seconds, 5.3, 0.8);
+  EXPECT_NEAR(cost_of(shear_case("bubble", 0.5)).cpu_seconds, 9.1, 1.4);
+  EXPECT_NEAR(cost_of(shear_case("sphere", 0.3)).cpu_seconds, 5.9, 0.9);
+  EXPECT_NEAR(cost_of(shear_case("sphere", 0.5)).cpu_seconds, 10.4, 1.6);
+}
+
+TEST(CostModel, TrajectoryFramesAndConfigurationBuildsAreCounted) {
+  const CaseCost plain = cost_of(shear_case());
+  const CaseCost every_step = cost_of(with(shear_case(), "output", "trajectory_every", 1));
+  const CaseCost every_hundred = cost_of(with(shear_case(), "output", "trajectory_every", 100));
+  // A frame costs about as much as a step of this size (calibrate.py --measure-frames).
+  EXPECT_GT(every_step.cpu_seconds, 1.5 * plain.cpu_seconds);
+  EXPECT_GT(every_hundred.cpu_seconds, plain.cpu_seconds);
+  EXPECT_LT(every_hundred.cpu_seconds, 1.05 * plain.cpu_seconds);
+  const CaseCost built = cost_of(shear_case(), /*cached=*/false);
+  EXPECT_GT(built.setup_seconds, 2 * plain.setup_seconds);
+  EXPECT_EQ(built.cpu_seconds, plain.cpu_seconds);
+  EXPECT_GT(plain.setup_seconds, 0);
+  EXPECT_NEAR(built.total_seconds(), built.cpu_seconds + built.setup_seconds, 1e-12);
+}
+
+TEST(CostModel, MemoryIsTheEnginesOwnEstimate) {
+  for (const int count : {100, 1000, 64000}) {
+    const Case c = froth::load_case(shear_case("sphere", 0.4, count));
+    EXPECT_EQ(estimate_case_cost(c, true).memory_bytes, froth::estimated_memory_bytes(c)) << count;
+  }
+  EXPECT_GT(cost_of(shear_case("bubble", 0.3, 8000)).memory_bytes, cost_of(shear_case("bubble", 0.3, 1000)).memory_bytes);
+}
+
+TEST(CostModel, ScenesThatDecideTheirLengthAreMarkedAsGuesses) {
+  const CaseCost squeeze = cost_of({{"scene", "squeeze"}, {"particles", {{"kind", "bubble"}}}});
+  EXPECT_FALSE(squeeze.length_known);
+  EXPECT_GT(squeeze.cpu_seconds, 0);
+  EXPECT_EQ(squeeze.setup_seconds, 0);  // the scene places its two bodies
+  const CaseCost push = cost_of({{"scene", "push"}, {"particles", {{"kind", "bubble"}}}, {"scene_params", {{"duration", 5}}}});
+  EXPECT_TRUE(push.length_known);
+  EXPECT_EQ(push.steps, 5000);  // duration / dt
+  EXPECT_TRUE(cost_of(shear_case()).length_known);
+}
+
+TEST(CostReport, WallTimeHandsCasesToTheWorkerThatFreesUpFirst) {
+  using froth::sweep::campaign_wall_seconds;
+  EXPECT_DOUBLE_EQ(campaign_wall_seconds({10, 10, 10, 10}, 1), 40);
+  EXPECT_DOUBLE_EQ(campaign_wall_seconds({10, 10, 10, 10}, 2), 20);
+  EXPECT_DOUBLE_EQ(campaign_wall_seconds({30, 10, 10, 10}, 2), 30);  // never below the longest case
+  EXPECT_DOUBLE_EQ(campaign_wall_seconds({10, 10, 10}, 8), 10);
+  EXPECT_DOUBLE_EQ(campaign_wall_seconds({}, 2), 0);
+}
+
+TEST(CostReport, SlurmTimesReadAndWriteSlurmsFormats) {
+  using froth::sweep::format_slurm_time;
+  using froth::sweep::parse_slurm_time;
+  EXPECT_EQ(parse_slurm_time("30"), 1800);
+  EXPECT_EQ(parse_slurm_time("30:15"), 1815);
+  EXPECT_EQ(parse_slurm_time("2:00:00"), 7200);
+  EXPECT_EQ(parse_slurm_time("1-12"), 1.5 * 86400);
+  EXPECT_EQ(parse_slurm_time("1-00:30"), 86400 + 1800);
+  EXPECT_EQ(parse_slurm_time("1-00:00:10"), 86410);
+  EXPECT_FALSE(parse_slurm_time("soon"));
+  EXPECT_FALSE(parse_slurm_time("1:2:3:4"));
+  EXPECT_FALSE(parse_slurm_time(""));
+  EXPECT_EQ(format_slurm_time(600), "0:10:00");
+  EXPECT_EQ(format_slurm_time(601), "0:11:00");  // whole minutes, rounded up
+  EXPECT_EQ(format_slurm_time(7200), "2:00:00");
+  EXPECT_EQ(format_slurm_time(86400 + 3600 + 60), "1-01:01:00");
+}
+
+TEST(CostReport, SlurmAdviceDoublesTheLargestCaseAndWarnsOfAShortLimit) {
+  CaseCost big;
+  big.cpu_seconds = 3000;  // 50 min
+  big.memory_bytes = 100ll << 20;
+  CaseCost small;
+  small.cpu_seconds = 60;
+  small.memory_bytes = 30ll << 20;
+  const std::vector<CaseCostLine> lines = {{"aaaa", big, std::nullopt, true}, {"bbbb", small, std::nullopt, true},
+                                           {"cccc", big, 10.0, false}};
+  const std::string advice = froth::sweep::slurm_cost_advice(lines, 2, std::string("0:30:00"));
+  EXPECT_NE(advice.find("--time-limit 1:40:00"), std::string::npos) << advice;  // 2 x 50 min
+  EXPECT_NE(advice.find("--mem 100M"), std::string::npos) << advice;
+  EXPECT_NE(advice.find("~1.70 core-hours (2 tasks x 2 cores)"), std::string::npos) << advice;
+  EXPECT_NE(advice.find("warning: --time-limit 0:30:00 is shorter"), std::string::npos) << advice;
+  EXPECT_EQ(froth::sweep::slurm_cost_advice(lines, 1, std::string("2:00:00")).find("warning"), std::string::npos);
+  // Small cases: at least 10 minutes.
+  EXPECT_NE(froth::sweep::slurm_cost_advice({{"bbbb", small, std::nullopt, true}}, 1, std::nullopt)
+                .find("--time-limit 0:10:00"),
+            std::string::npos);
+}
+
+TEST(CostReport, DryRunSummaryAddsWhatIsToRunAndComparesWhatIsDone) {
+  CaseCost estimate;
+  estimate.cpu_seconds = 20;
+  estimate.setup_seconds = 1;
+  estimate.memory_bytes = 40'000'000;
+  const std::vector<CaseCostLine> lines = {{"aaaa", estimate, std::nullopt, true},
+                                           {"bbbb", estimate, std::nullopt, true},
+                                           {"cccc", estimate, 25.0, false}};
+  EXPECT_EQ(froth::sweep::cost_cell(lines[0]), "~21s");
+  EXPECT_EQ(froth::sweep::cost_cell(lines[2]), "25s");  // done: the measurement
+  const std::string text = froth::sweep::dry_run_cost_summary(lines, froth::sweep::WorkerShape{2, 1});
+  EXPECT_NE(text.find("to run: 2 cases, ~42s CPU; largest ~21s (aaaa); memory up to ~40 MB per worker"),
+            std::string::npos) << text;
+  EXPECT_NE(text.find("wall time on 2 workers x 1 thread: ~21s, assuming ideal scaling over workers"),
+            std::string::npos) << text;
+  EXPECT_NE(text.find("done: 1 case took 25s CPU (estimated ~20s, x0.80)"), std::string::npos) << text;
+  EXPECT_EQ(froth::sweep::dry_run_cost_summary(lines, std::nullopt).find("wall time"), std::string::npos);
+}
+
+TEST(CostReport, StatusSetsEachDoneCaseAgainstItsEstimate) {
+  const Json resolved = froth::resolve_case(shear_case());
+  const double estimate = estimate_case_cost(froth::case_from_resolved(resolved), true).cpu_seconds;
+  auto outcome = [&](const std::string& id, froth::db::CaseStatus status, std::optional<double> cpu) {
+    froth::db::CaseOutcome o;
+    o.case_id = id;
+    o.resolved = resolved;
+    o.status = status;
+    o.cpu_seconds = cpu;
+    o.configuration_source = "cache";
+    return o;
+  };
+  using froth::db::CaseStatus;
+  const std::string text = froth::sweep::status_cost_report(
+      {outcome("aaaa", CaseStatus::done, estimate), outcome("bbbb", CaseStatus::done, estimate),
+       outcome("cccc", CaseStatus::done, 2 * estimate), outcome("dddd", CaseStatus::queued, std::nullopt),
+       outcome("eeee", CaseStatus::failed, std::nullopt)});
+  // Sum: 3 estimates against 4 estimates' worth measured.
+  EXPECT_NE(text.find("cost: 3 done cases took"), std::string::npos) << text;
+  EXPECT_NE(text.find("(x0.75)"), std::string::npos) << text;
+  EXPECT_NE(text.find("median 1.00, from 0.50 to 1.00; worst 0.50 (cccc:"), std::string::npos) << text;
+  EXPECT_NE(text.find("queued or running: 1 case, ~"), std::string::npos) << text;  // the failed one is not
+  EXPECT_EQ(froth::sweep::status_cost_report({}), "");
+}

@@ -19,8 +19,10 @@
 #include "engine/case/json_file.hpp"
 #include "engine/io/atomic_file.hpp"
 #include "engine/io/file_lock.hpp"
+#include "engine/scenes/memory_estimate.hpp"
 #include "sweep/backend.hpp"
 #include "sweep/campaign.hpp"
+#include "sweep/cost_report.hpp"
 #include "sweep/curves.hpp"
 #include "sweep/progress.hpp"
 #include "sweep/result_check.hpp"
@@ -617,17 +619,26 @@ class SweepRun {
   int finished_lines_ = 0;
 };
 
-// The array scripts a sweep would submit now (cases neither done nor in Slurm; failed ones with
-// --retry-failed), and Slurm's `sbatch --test-only` verdict on each when Slurm answers.
+// Whether a sweep started now would run the case (as initial_queue decides).
+bool would_run(const std::optional<db::CaseState>& state, bool retry_failed) {
+  if (!state) return true;
+  switch (state->status) {
+    case db::CaseStatus::done: return false;
+    case db::CaseStatus::failed: return retry_failed;
+    case db::CaseStatus::running: return !state->slurm_job_id;  // else its Slurm task decides
+    case db::CaseStatus::queued: return true;
+  }
+  return true;
+}
+
+// The array scripts a sweep would submit now (the cases would_run: neither done nor in Slurm; failed
+// ones with --retry-failed), and Slurm's `sbatch --test-only` verdict on each when Slurm answers.
 void print_slurm_dry_run(const SweepOptions& options, const Campaign& campaign, const std::vector<ResolvedCase>& cases,
                          const std::optional<db::Database>& database, std::ostream& out) {
   const fs::path work_dir = work_dir_of(options);
   std::vector<fs::path> dirs;
   for (const ResolvedCase& item : cases) {
-    const auto state = database ? db::case_state(*database, item.case_id) : std::nullopt;
-    if (state && (state->status == db::CaseStatus::done || state->status == db::CaseStatus::running ||
-                  (state->status == db::CaseStatus::failed && !options.retry_failed)))
-      continue;
+    if (!would_run(database ? db::case_state(*database, item.case_id) : std::nullopt, options.retry_failed)) continue;
     dirs.push_back(work_dir / item.case_id);
   }
   if (dirs.empty()) {
@@ -663,23 +674,57 @@ void print_slurm_dry_run(const SweepOptions& options, const Campaign& campaign, 
   fs::remove_all(scratch);
 }
 
+// The case's cost: measured when done, else estimated (its configuration read if the workers' cache
+// has it or an earlier case to run builds it).
+CaseCostLine cost_line(const ResolvedCase& item, const std::optional<db::CaseState>& state,
+                       const std::optional<db::Database>& database, bool to_run, const fs::path& cache_dir,
+                       std::set<fs::path>& built_earlier) {
+  CaseCostLine line{item.case_id, std::nullopt, std::nullopt, to_run};
+  try {
+    const Case c = case_from_resolved(item.resolved);
+    line.estimate = estimate_case_cost(c, !to_run || configuration_cached(c, cache_dir, built_earlier));
+  } catch (const std::exception&) {
+    // A resolved case this engine cannot read: shown as "?", not counted.
+  }
+  if (database && state && state->status == db::CaseStatus::done)
+    if (const auto measured = db::measured_cost(*database, item.case_id)) line.measured_cpu_seconds = measured->cpu_seconds;
+  return line;
+}
+
 void print_dry_run(const SweepOptions& options, const Campaign& campaign, const std::vector<ResolvedCase>& cases,
                    std::ostream& out) {
   std::optional<db::Database> database;
   if (fs::exists(options.db_path)) database.emplace(options.db_path, db::OpenMode::read_only);
+  const fs::path cache_dir = work_dir_of(options) / "configurations";
+  std::set<fs::path> built_earlier;
+  std::vector<CaseCostLine> costs;
   std::map<std::string, int> counts;
   out << "campaign " << campaign.name << ": " << cases.size() << " distinct cases\n";
   for (const ResolvedCase& item : cases) {
-    std::string status = "new";
-    if (database)
-      if (const auto state = db::case_state(*database, item.case_id)) status = db::to_string(state->status);
+    const auto state = database ? db::case_state(*database, item.case_id) : std::nullopt;
+    const std::string status = state ? db::to_string(state->status) : "new";
     ++counts[status];
-    out << item.case_id << "  " << status << std::string(8 - std::min<std::size_t>(7, status.size()), ' ')
-        << "sweeps[" << item.expanded.sweep_index << "]  " << key_parameters(item.expanded, campaign) << "\n";
+    costs.push_back(cost_line(item, state, database, would_run(state, options.retry_failed), cache_dir, built_earlier));
+    const std::string memory = costs.back().estimate ? format_bytes(costs.back().estimate->memory_bytes) : "?";
+    char cells[48];
+    std::snprintf(cells, sizeof cells, "%9s %8s", cost_cell(costs.back()).c_str(), memory.c_str());
+    out << item.case_id << "  " << status << std::string(8 - std::min<std::size_t>(7, status.size()), ' ') << cells
+        << "  sweeps[" << item.expanded.sweep_index << "]  " << key_parameters(item.expanded, campaign) << "\n";
   }
   std::string summary;
   for (const auto& [status, count] : counts) summary += (summary.empty() ? "" : ", ") + std::to_string(count) + " " + status;
   out << summary << "\n";
+  if (options.backend == BackendKind::slurm) {
+    out << dry_run_cost_summary(costs, std::nullopt)
+        << slurm_cost_advice(costs, options.slurm.cpus_per_task, options.slurm.time_limit);
+  } else {
+    const auto to_run = static_cast<int>(std::count_if(costs.begin(), costs.end(), [](const auto& l) { return l.to_run; }));
+    out << dry_run_cost_summary(costs, choose_worker_shape(options.workers, options.threads, available_cores(), to_run));
+  }
+  if (database && database->schema_version() < db::current_schema_version())
+    out << "(" << options.db_path.string() << " has schema version " << database->schema_version()
+        << "; the next froth sweep on it migrates it to " << db::current_schema_version()
+        << ", keeping every result. Read-only commands read it as it is.)\n";
   if (options.backend == BackendKind::slurm) print_slurm_dry_run(options, campaign, cases, database, out);
 }
 

@@ -68,7 +68,13 @@ Command add_sweep_command(CLI::App& parent) {
                   "per worker: a case whose memory estimate exceeds it is not started (e.g. 8G; default: the "
                   "memory available when it starts)")
       ->transform(CLI::AsSizeValue(false));
-  app->add_flag("--dry-run", options->dry_run, "print the expanded cases (ids, parameters, done or not) and exit");
+  app->add_flag("--dry-run", options->dry_run,
+                "print the expanded cases and what they cost, run nothing: per case its id, state, CPU time\n"
+                "(~ estimated by the cost model for one thread; measured for done cases) and estimated memory; then\n"
+                "the CPU to run, the largest case and memory, the wall time on --workers x --threads (ideal scaling\n"
+                "over workers) and the done cases' measured cost against their estimate. With --backend slurm also\n"
+                "a --time-limit (2 x the largest case, at least 10 min) and --mem per array task, the core-hours and\n"
+                "the array scripts (docs/campaigns.md \"Cost before it runs\"). Reads the database only");
   app->add_flag("--retry-failed", options->retry_failed, "run cases recorded as failed again");
   app->add_option("--work-dir", *work_dir, "folder of the case folders (default: froth-work next to the db)");
   app->add_option("--backend", *backend, "where the workers run: local (this machine) or slurm (array jobs)")

@@ -395,9 +395,7 @@ std::vector<CaseOutcome> campaign_outcomes(const Database& database, std::int64_
   auto select = database.prepare(R"sql(
 SELECT c.case_id, m.user_case, c.resolved, m.sweep_index, m.replica, c.status, r.eta_r, r.eta_r_stderr,
   c.error, r.cpu_seconds, r.wall_seconds, r.steps, r.solver_iterations_mean,
-  -- from the JSON: no migration, old files still read
-  json_extract(r.result, '$.solver.iterations_total'), r.setup_seconds,
-  json_extract(r.result, '$.configuration.source')
+  json_extract(r.result, '$.solver.iterations_total')  -- from the JSON: no migration, old files still read
 FROM campaign_cases m JOIN cases c USING (case_id) LEFT JOIN results r USING (case_id)
 WHERE m.campaign_id = ? ORDER BY m.position)sql");
   select.bind(1, campaign_id);
@@ -418,18 +416,16 @@ WHERE m.campaign_id = ? ORDER BY m.position)sql");
     outcome.steps = select.optional_real(11);
     outcome.solver_iterations_mean = select.optional_real(12);
     outcome.solver_iterations_total = select.optional_real(13);
-    outcome.setup_seconds = select.optional_real(14);
-    outcome.configuration_source = select.optional_text(15);
     outcomes.push_back(std::move(outcome));
   }
   return outcomes;
 }
 
-std::optional<MeasuredCost> measured_cost(const Database& database, const std::string& case_id) {
-  auto select = database.prepare("SELECT cpu_seconds, wall_seconds, setup_seconds FROM results WHERE case_id = ?");
+std::optional<double> measured_cpu_seconds(const Database& database, const std::string& case_id) {
+  auto select = database.prepare("SELECT cpu_seconds FROM results WHERE case_id = ?");
   select.bind(1, case_id);
   if (!select.step()) return std::nullopt;
-  return MeasuredCost{select.optional_real(0), select.optional_real(1), select.optional_real(2)};
+  return select.optional_real(0);
 }
 
 void store_curves(const Database& database, std::int64_t campaign_id, const std::vector<Curve>& curves) {

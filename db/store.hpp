@@ -126,16 +126,11 @@ struct CaseOutcome {
   std::optional<std::string> error;
   // What the result cost, as the worker measured it (results columns of the same names).
   std::optional<double> cpu_seconds, wall_seconds, steps, solver_iterations_mean, solver_iterations_total;
-  std::optional<double> setup_seconds;
-  std::optional<std::string> configuration_source;  // result.configuration.source: built, cache, file, inline
 };
 std::vector<CaseOutcome> campaign_outcomes(const Database& database, std::int64_t campaign_id);
 
-// What a case cost, as its worker measured it (its results row), or none before it has a result.
-struct MeasuredCost {
-  std::optional<double> cpu_seconds, wall_seconds, setup_seconds;
-};
-std::optional<MeasuredCost> measured_cost(const Database& database, const std::string& case_id);
+// The CPU seconds a case's stepping loop took (its results row), or none: no result, or none measured.
+std::optional<double> measured_cpu_seconds(const Database& database, const std::string& case_id);
 
 // Replaces the campaign's stored curves, points and fits (one transaction).
 void store_curves(const Database& database, std::int64_t campaign_id, const std::vector<Curve>& curves);

@@ -222,8 +222,9 @@ std::string status_cost_report(const std::vector<db::CaseOutcome>& outcomes) {
     if (done && (!outcome.cpu_seconds || *outcome.cpu_seconds <= 0)) continue;
     std::optional<CaseCost> cost;
     try {
-      // As it ran: its configuration built only if the result says so.
-      cost = estimate_case_cost(case_from_resolved(outcome.resolved), !done || outcome.configuration_source != "built");
+      // Compared: the stepping loop (cpu_seconds), which the configuration does not enter; for the
+      // cases still to run it is taken as cached (status does not know the work folder).
+      cost = estimate_case_cost(case_from_resolved(outcome.resolved), true);
     } catch (const std::exception&) {
       continue;  // a resolved case this engine cannot read: no estimate
     }

@@ -51,9 +51,9 @@ std::optional<double> parse_slurm_time(const std::string& text);
 // "D-HH:MM:SS" (no day part below a day), whole minutes rounded up.
 std::string format_slurm_time(double seconds);
 
-// For `froth status`: the done cases' estimates (made from their resolved cases, with the
-// configuration built or cached as it was) against their measured cpu_seconds, the worst case's
-// ratio, and the estimate for the cases not done. Empty when there is nothing to say.
+// For `froth status`: the done cases' estimates (made from their resolved cases) against their
+// measured cpu_seconds, the worst case's ratio, and the estimate for the cases queued or running.
+// Empty when there is nothing to say.
 std::string status_cost_report(const std::vector<db::CaseOutcome>& outcomes);
 
 }  // namespace froth::sweep

@@ -687,7 +687,7 @@ CaseCostLine cost_line(const ResolvedCase& item, const std::optional<db::CaseSta
     // A resolved case this engine cannot read: shown as "?", not counted.
   }
   if (database && state && state->status == db::CaseStatus::done)
-    if (const auto measured = db::measured_cost(*database, item.case_id)) line.measured_cpu_seconds = measured->cpu_seconds;
+    line.measured_cpu_seconds = db::measured_cpu_seconds(*database, item.case_id);
   return line;
 }
 

@@ -227,7 +227,6 @@ TEST(CostReport, StatusSetsEachDoneCaseAgainstItsEstimate) {
     o.resolved = resolved;
     o.status = status;
     o.cpu_seconds = cpu;
-    o.configuration_source = "cache";
     return o;
   };
   using froth::db::CaseStatus;

@@ -32,7 +32,9 @@ With --holdout it also refits without each database in turn and prints that data
 under the model fitted to the others (what a new campaign of the same kind can expect).
 
 Usage: /usr/bin/python3 bench/cost_model/calibrate.py [DB ...] [--holdout] [--measure-frames FROTH]
-  (default DBs: /work/runs/{figure10,reference,ladder,ladder-spheres,elastic,overlapping}.db)
+  (default DBs: /work/runs/{figure10,reference,ladder,ladder-spheres,elastic,overlapping}.db; a
+  database in WAL mode that a sweep is writing is read through its -shm file, so run it where that
+  file may be opened, or on a copy: sqlite3 "file:X.db?mode=ro" ".backup /tmp/X.db")
 """
 import argparse
 import json
@@ -381,7 +383,8 @@ def main():
             name = os.path.basename(path)
             others = distinct_measurements([r for r in rows if fittable(r) and r["db"] != name])
             if others:
-                held_out.extend((fit_model(others, verbose=False), r) for r in rows if r["db"] == name)
+                model_without = fit_model(others, verbose=False)
+                held_out.extend((model_without, r) for r in rows if r["db"] == name and r["kind"] in model_without.step)
         holdout_table(held_out)
     print_cpp_table(model, fitted, [os.path.basename(p) for p in args.databases])
 

@@ -182,58 +182,50 @@ TEST(Store, SlurmTasksAndRetriesAreKeptUntilTheCaseIsQueuedAgain) {
   EXPECT_EQ(case_state(database, "aaaa")->retries, 0);
 }
 
-TEST(Database, AVersionOneDatabaseIsMigratedToTwoKeepingItsCases) {
-  const auto path = fresh_db("version1");
-  {  // a database as froth wrote it before migration 2 existed
-    sqlite3* raw = nullptr;
-    ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
-    const std::string v1 = froth::db::migrations().at(0) +
-                           "CREATE TABLE schema_version (version INTEGER PRIMARY KEY, applied_at REAL NOT NULL);"
-                           "INSERT INTO schema_version VALUES (1, 0);"
-                           "INSERT INTO cases (case_id, resolved, status, attempts) VALUES ('old1', '{}', 'done', 3);";
-    EXPECT_EQ(sqlite3_exec(raw, v1.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(raw);
-    sqlite3_close(raw);
-  }
-  const Database database(path, OpenMode::read_write);
-  EXPECT_EQ(database.schema_version(), 2);
-  const auto state = case_state(database, "old1");
-  ASSERT_TRUE(state);
-  EXPECT_EQ(state->status, CaseStatus::done);
-  EXPECT_EQ(state->attempts, 3);
-  EXPECT_EQ(state->retries, 0);
-  EXPECT_FALSE(state->slurm_job_id);
-}
-
 namespace {
 
-// A database as froth wrote it before migration 2 existed, with one case of one campaign.
-void write_schema_one(const fs::path& path) {
+// A database as froth wrote it before migration 2 existed: campaign 1 with case `old1`.
+void write_schema_one(const fs::path& path, const std::string& status, int attempts) {
   sqlite3* raw = nullptr;
   ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
   const std::string v1 = froth::db::migrations().at(0) +
                          "CREATE TABLE schema_version (version INTEGER PRIMARY KEY, applied_at REAL NOT NULL);"
                          "INSERT INTO schema_version VALUES (1, 0);"
                          "INSERT INTO campaigns (campaign_id, name, definition, created_at) VALUES (1, 'old', '{}', 0);"
-                         "INSERT INTO cases (case_id, resolved, status, attempts) VALUES ('old1', '{}', 'running', 2);"
+                         "INSERT INTO cases (case_id, resolved, status, attempts) VALUES ('old1', '{}', '" + status +
+                         "', " + std::to_string(attempts) + ");"
                          "INSERT INTO campaign_cases VALUES (1, 'old1', 0, 0, 0, '{}');";
   EXPECT_EQ(sqlite3_exec(raw, v1.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(raw);
   sqlite3_close(raw);
 }
 
+// Case `old1` as written, the columns of migration 2 at their defaults (no retries, no Slurm task).
+void expect_old_case(const Database& database, CaseStatus status, int attempts) {
+  const auto state = case_state(database, "old1");
+  ASSERT_TRUE(state);
+  EXPECT_EQ(state->status, status);
+  EXPECT_EQ(state->attempts, attempts);
+  EXPECT_EQ(state->retries, 0);
+  EXPECT_FALSE(state->slurm_job_id);
+}
+
 }  // namespace
+
+TEST(Database, AVersionOneDatabaseIsMigratedToTwoKeepingItsCases) {
+  const auto path = fresh_db("version1");
+  write_schema_one(path, "done", 3);
+  const Database database(path, OpenMode::read_write);
+  EXPECT_EQ(database.schema_version(), 2);
+  expect_old_case(database, CaseStatus::done, 3);
+}
 
 TEST(Database, ReadOnlyReadsASchemaOneDatabaseAsItIsWithoutMigrating) {
   const auto path = fresh_db("readonly_version1");
-  write_schema_one(path);
+  write_schema_one(path, "running", 2);
   {
     const Database database(path, OpenMode::read_only);
     EXPECT_EQ(database.schema_version(), 1);
-    const auto state = case_state(database, "old1");
-    ASSERT_TRUE(state);
-    EXPECT_EQ(state->status, CaseStatus::running);
-    EXPECT_EQ(state->attempts, 2);
-    EXPECT_EQ(state->retries, 0);         // the column of migration 2, as its default
-    EXPECT_FALSE(state->slurm_job_id);    // schema 1 had no Slurm backend
+    expect_old_case(database, CaseStatus::running, 2);  // read from the columns schema 1 has
     EXPECT_EQ(campaign_case_states(database, 1).size(), 1u);
     EXPECT_TRUE(campaign_slurm_tasks(database, 1).empty());
     EXPECT_EQ(campaign_summaries(database).at(0).running, 1);

@@ -138,6 +138,17 @@ int print_tradeoff(const db::Database& database, std::int64_t campaign_id, const
   return exit_ok;
 }
 
+// Said once under the table when some point drifts, so the marker is never left unexplained.
+std::string drift_legend(const std::vector<db::Curve>& curves) {
+  for (const db::Curve& curve : curves)
+    for (const db::CurvePoint& point : curve.points)
+      if (point.replicas_drifting > 0)
+        return "\ndrifting N %: a replica's steady block means still trend (a line through them has a slope significant\n"
+               "at the 1 % level); N is the line's change across the steady window relative to eta_r, averaged over\n"
+               "the replicas. The run is too short for that point: its value depends on where the window ends.\n";
+  return "";
+}
+
 }  // namespace
 
 Command add_table_command(CLI::App& parent) {
@@ -156,7 +167,8 @@ Command add_table_command(CLI::App& parent) {
       "its CPU cost, and the cheapest setting within 2 % or one combined standard error, whichever is larger.\n"
       "The fit is the campaign's \"fit\": {\"weighting\"} (default none: ordinary least squares through (0, 1),\n"
       "as the paper); --weighting overrides it for this table. Points with a failed replica are shown but\n"
-      "left out of the fit.");
+      "left out of the fit. A point marked \"drifting N %\" is still changing: a line through its steady block\n"
+      "means has a slope significant at the 1 % level, changing eta_r by N % across the window (run longer).");
   command.app->add_option("campaign", *campaign, "campaign name")->required();
   command.app->add_option("--db", *db_path, "results database")->capture_default_str();
   command.app->add_option("--format", *format, "md | csv | json")
@@ -186,14 +198,15 @@ Command add_table_command(CLI::App& parent) {
       // From the current results, so a campaign still running shows what it has so far.
       sweep::FitSpec fit = sweep::parse_campaign(record->definition).fit;
       if (!weighting->empty()) fit.weighting = *sweep::parse_fit_weighting(*weighting);
-      const auto curves = sweep::build_curves(
-          sweep::outcomes_where(db::campaign_outcomes(database, *campaign_id), *where), *record->fit_x, fit);
+      const auto outcomes = sweep::outcomes_where(db::campaign_outcomes(database, *campaign_id), *where);
+      const auto curves =
+          sweep::build_curves(outcomes, *record->fit_x, fit, sweep::steady_trends(database, outcomes));
       if (*format == "json")
         std::cout << sweep::figure_json(*campaign, *record->fit_x, curves).dump(2) << "\n";
       else if (*format == "csv")
         std::cout << sweep::format_csv(sweep::figure_table(curves, *record->fit_x));
       else
-        std::cout << sweep::format_markdown(sweep::figure_table(curves, *record->fit_x));
+        std::cout << sweep::format_markdown(sweep::figure_table(curves, *record->fit_x)) << drift_legend(curves);
       return exit_ok;
     } catch (const std::exception& error) {
       std::cerr << "froth table: " << error.what() << "\n";

@@ -26,6 +26,10 @@ struct CurvePoint {
   int replicas_done = 0;
   int replicas_failed = 0;
   int replicas = 0;                    // all replicas, including queued and running ones
+  // Finished replicas whose steady window still trends (sweep/steady_trend.hpp), and the mean over the
+  // tested replicas of the trend's change across the window, relative to eta_r; none: not tested.
+  int replicas_drifting = 0;
+  std::optional<double> drift_relative_change;
 };
 
 struct Curve {

@@ -415,6 +415,15 @@ WHERE m.campaign_id = ? ORDER BY m.position)sql");
   return outcomes;
 }
 
+std::vector<std::pair<double, double>> case_series(const Database& database, const std::string& case_id) {
+  auto select = database.prepare(
+      "SELECT strain, eta_r FROM series WHERE case_id = ? AND strain IS NOT NULL AND eta_r IS NOT NULL ORDER BY sample");
+  select.bind(1, case_id);
+  std::vector<std::pair<double, double>> series;
+  while (select.step()) series.emplace_back(*select.optional_real(0), *select.optional_real(1));
+  return series;
+}
+
 void store_curves(const Database& database, std::int64_t campaign_id, const std::vector<Curve>& curves) {
   Transaction transaction(database);
   for (const char* table : {"fits", "curve_points", "curves"})
@@ -476,10 +485,16 @@ std::vector<Curve> stored_curves(const Database& database, std::int64_t campaign
 SELECT x, eta_r, eta_r_stderr, replicas_done, replicas_failed, replicas FROM curve_points
 WHERE campaign_id = ? AND curve_index = ? ORDER BY x)sql");
     points.bind(1, campaign_id).bind(2, curve.index);
-    while (points.step())
-      curve.points.push_back({points.real(0), points.optional_real(1), points.optional_real(2),
-                              static_cast<int>(points.integer(3)), static_cast<int>(points.integer(4)),
-                              static_cast<int>(points.integer(5))});
+    while (points.step()) {
+      CurvePoint point;  // the drift marks are not stored: froth table computes them from the series
+      point.x = points.real(0);
+      point.eta_r = points.optional_real(1);
+      point.eta_r_stderr = points.optional_real(2);
+      point.replicas_done = static_cast<int>(points.integer(3));
+      point.replicas_failed = static_cast<int>(points.integer(4));
+      point.replicas = static_cast<int>(points.integer(5));
+      curve.points.push_back(point);
+    }
     auto fit = database.prepare(
         "SELECT c1, c2, rms_residual, weighted, points FROM fits WHERE campaign_id = ? AND curve_index = ?");
     fit.bind(1, campaign_id).bind(2, curve.index);

@@ -129,6 +129,9 @@ struct CaseOutcome {
 };
 std::vector<CaseOutcome> campaign_outcomes(const Database& database, std::int64_t campaign_id);
 
+// A finished case's stress samples in order: (strain, eta_r); empty if it has none.
+std::vector<std::pair<double, double>> case_series(const Database& database, const std::string& case_id);
+
 // Replaces the campaign's stored curves, points and fits (one transaction).
 void store_curves(const Database& database, std::int64_t campaign_id, const std::vector<Curve>& curves);
 std::vector<Curve> stored_curves(const Database& database, std::int64_t campaign_id);

@@ -115,7 +115,22 @@ std::vector<std::string> curve_labels(const std::vector<Leaves>& user_by_curve, 
   return labels;
 }
 
-db::CurvePoint average_replicas(double x, const std::vector<const db::CaseOutcome*>& members) {
+void mark_drift(db::CurvePoint& point, const std::vector<const db::CaseOutcome*>& done,
+                const std::map<std::string, SteadyTrend>& trends) {
+  double relative_change = 0;
+  int tested = 0;
+  for (const db::CaseOutcome* member : done) {
+    const auto found = trends.find(member->case_id);
+    if (found == trends.end()) continue;
+    ++tested;
+    relative_change += found->second.change / *member->eta_r;
+    if (found->second.drifting) ++point.replicas_drifting;
+  }
+  if (tested > 0) point.drift_relative_change = relative_change / tested;
+}
+
+db::CurvePoint average_replicas(double x, const std::vector<const db::CaseOutcome*>& members,
+                                const std::map<std::string, SteadyTrend>& trends) {
   db::CurvePoint point;
   point.x = x;
   point.replicas = static_cast<int>(members.size());
@@ -126,6 +141,7 @@ db::CurvePoint average_replicas(double x, const std::vector<const db::CaseOutcom
   }
   point.replicas_done = static_cast<int>(done.size());
   if (done.empty()) return point;
+  mark_drift(point, done, trends);
   double sum = 0;
   for (const db::CaseOutcome* member : done) sum += *member->eta_r;
   const double n = static_cast<double>(done.size());
@@ -170,7 +186,7 @@ std::vector<std::pair<std::string, Json>> flatten(const Json& value) {
 }
 
 std::vector<db::Curve> build_curves(const std::vector<db::CaseOutcome>& outcomes, const std::string& x_path,
-                                    const FitSpec& fit) {
+                                    const FitSpec& fit, const std::map<std::string, SteadyTrend>& trends) {
   std::vector<const db::CaseOutcome*> placed;
   std::vector<double> xs;
   std::vector<Leaves> resolved, user;
@@ -215,7 +231,7 @@ std::vector<db::Curve> build_curves(const std::vector<db::CaseOutcome>& outcomes
     for (const std::size_t i : members_of_curve[c]) by_x[xs[i]].push_back(placed[i]);
     std::vector<FitPoint> fit_points;
     for (const auto& [x, members] : by_x) {
-      curve.points.push_back(average_replicas(x, members));
+      curve.points.push_back(average_replicas(x, members, trends));
       const db::CurvePoint& point = curve.points.back();
       if (point.eta_r && point.replicas_failed == 0) fit_points.push_back({x, *point.eta_r, point.eta_r_stderr});
     }

@@ -8,13 +8,16 @@
 #include "db/store.hpp"
 #include "sweep/fit.hpp"
 #include "sweep/resolver.hpp"
+#include "sweep/steady_trend.hpp"
 
 namespace froth::sweep {
 
 // A point with a failed replica is shown but left out of its curve's fit: its finished replicas alone
 // would be a biased sample (the seeds that happened not to fail).
+// `trends` (by case_id, from steady_trends) marks the points whose replicas still drift; a drifting point
+// stays in the fit (it is a finished measurement) but the table says so.
 std::vector<db::Curve> build_curves(const std::vector<db::CaseOutcome>& outcomes, const std::string& x_path,
-                                    const FitSpec& fit);
+                                    const FitSpec& fit, const std::map<std::string, SteadyTrend>& trends = {});
 
 // The cases whose resolved value at each condition's "dotted.path=value" matches (the value read as JSON,
 // else as a string: model.preset=corrected, flow.shear_rate=0.05), so that curves built from them are

@@ -1,6 +1,7 @@
 #include "sweep/report.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <set>
 
@@ -52,6 +53,11 @@ std::string cell_text(const db::CurvePoint& point) {
   const int missing = point.replicas - point.replicas_done;
   if (point.replicas_failed > 0) text.append(" (").append(std::to_string(point.replicas_failed)).append(" failed)");
   else if (missing > 0) text.append(" (").append(std::to_string(missing)).append(" pending)");
+  if (point.replicas_drifting > 0 && point.drift_relative_change)
+  {
+    const double percent = 100 * *point.drift_relative_change;
+    text.append(" drifting ").append(number(std::abs(percent) < 9.95 ? "%+.1f" : "%+.0f", percent)).append(" %");
+  }
   return text;
 }
 
@@ -267,7 +273,9 @@ Json figure_json(const std::string& campaign, const std::string& x_path, const s
                         {"eta_r_stderr", optional_number(point.eta_r_stderr)},
                         {"replicas", point.replicas},
                         {"replicas_done", point.replicas_done},
-                        {"replicas_failed", point.replicas_failed}});
+                        {"replicas_failed", point.replicas_failed},
+                        {"replicas_drifting", point.replicas_drifting},
+                        {"drift_relative_change", optional_number(point.drift_relative_change)}});
     Json fit;
     if (curve.fit)
       fit = {{"c1", curve.fit->c1},

@@ -17,6 +17,7 @@
 #include "engine/observables/structure.hpp"
 #include "engine/observables/trajectory_analysis.hpp"
 #include "tests/common/run_froth.hpp"
+#include "tests/common/scratch_dir.hpp"
 
 namespace froth {
 namespace {
@@ -51,8 +52,10 @@ Positions random_positions(std::uint64_t seed) {
   return positions;
 }
 
+// Per process (parallel ctest runs never share one), removed when the test binary exits.
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("froth_test_analysis_" + name);
+  static const froth::testing::ScratchDir root("froth_test_analysis_", "all");
+  const fs::path dir = root.dir / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -212,7 +215,7 @@ TEST(TrajectoryAnalysis, PartialWritesFillTheirFramesAndKeepEarlierOnes) {
   FrameStructure stranger = gas;
   stranger.step = 501;  // not the step of frame 1
   EXPECT_THROW(write_structure_observables(file.string(), {stranger}), std::invalid_argument);
-  if (!python_has("h5py, numpy")) GTEST_SKIP() << "/usr/bin/python3 lacks h5py";
+  ASSERT_TRUE(python_has("h5py, numpy")) << "/usr/bin/python3 lacks h5py or numpy: scripts/setup.sh installs them";
   std::string output;
   EXPECT_EQ(run("/usr/bin/python3 -c 'import h5py; o = h5py.File(\"" + file.string() +
                     "\")[\"observables\"]; v = o[\"q6_mean\"][\"value\"][()]; c = o[\"crystalline_fraction\"][\"value\"][()]; "
@@ -224,7 +227,7 @@ TEST(TrajectoryAnalysis, PartialWritesFillTheirFramesAndKeepEarlierOnes) {
 }
 
 TEST(Figure10Script, DrawsAPngFromADatabase) {
-  if (!python_has("matplotlib, numpy")) GTEST_SKIP() << "/usr/bin/python3 lacks matplotlib or numpy";
+  ASSERT_TRUE(python_has("matplotlib, numpy")) << "/usr/bin/python3 lacks matplotlib or numpy: scripts/setup.sh installs them";
   const fs::path dir = scratch("figure10");
   const std::string db_path = (dir / "tiny.db").string();
   {

@@ -8,6 +8,7 @@
 #include <sqlite3.h>
 
 #include "db/store.hpp"
+#include "tests/common/scratch_dir.hpp"
 
 namespace froth::db {
 const std::vector<std::string>& migrations();  // db/schema.cpp
@@ -18,10 +19,10 @@ using namespace froth::db;
 
 namespace {
 
+// Under one folder per process, removed when the test binary exits.
 fs::path fresh_db(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("froth_test_db_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const fs::path path = dir / (name + ".db");
+  static const froth::testing::ScratchDir root("froth_test_db_", "all");
+  const fs::path path = root.dir / (name + ".db");
   for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(path.string() + suffix);
   return path;
 }
@@ -121,7 +122,7 @@ TEST(Store, CurvesRoundTrip) {
   curve.index = 0;
   curve.label = "bubble epsilon=0.008";
   curve.group_keys = {{"particles.kind", "bubble"}};
-  curve.points = {{0.1, 1.2, 0.01, 1, 0, 1}, {0.2, std::nullopt, std::nullopt, 0, 1, 1}};
+  curve.points = {{0.1, 1.2, 0.01, 1, 0, 1, 0, std::nullopt}, {0.2, std::nullopt, std::nullopt, 0, 1, 1, 0, std::nullopt}};
   curve.fit = QuadraticFit{2.5, 3.0, 0.01, true, 2};
   store_curves(database, id, {curve});
   store_curves(database, id, {curve});  // replaces, never duplicates

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/scenes/scene.hpp"
+#include "tests/common/scratch_dir.hpp"
 
 using namespace froth;
 
@@ -93,8 +94,8 @@ TEST(PushScene, ScaledCaseGivesTheSameGeometry) {
 }
 
 TEST(PushScene, FramesAndTrajectoryCoverTheRun) {
-  const auto dir = std::filesystem::temp_directory_path() / "froth-test-push";
-  std::filesystem::create_directories(dir);
+  const froth::testing::ScratchDir scratch("froth-test-push-", "frames");
+  const auto& dir = scratch.dir;
   const Json result = run_push_uncached(push_case("published", {0.008, 0.9}, 0.4, 1.3), dir.string());
   const Json& frames = result["frames"];
   EXPECT_GE(frames.size(), 200u);
@@ -114,7 +115,6 @@ TEST(PushScene, FramesAndTrajectoryCoverTheRun) {
   EXPECT_EQ(result["trajectory"]["frames"], frames.size());
   EXPECT_TRUE(std::filesystem::exists(dir / "trajectory.h5md"));
   EXPECT_TRUE(std::filesystem::exists(dir / "trajectory.xdmf"));
-  std::filesystem::remove_all(dir);
 }
 
 // The full table of docs/scenes.md: both presets, all six pairs. Not part of the fast suite; run with

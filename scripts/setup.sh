@@ -8,6 +8,8 @@ packages=(
   libeigen3-dev libsqlite3-dev sqlite3 nlohmann-json3-dev libhdf5-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
   python3 python3-h5py python3-numpy python3-matplotlib
+  # tests/reference/unequal_bubbles.py (regenerates the exact two-sphere table in 32-digit arithmetic)
+  python3-mpmath
   # Stock LAMMPS: tests/lammps cross-checks the forces inside the suite, and the output tests read the
   # dump back with it. The output tests open froth's files with the real clients (docs/outputs.md). Installed sizes:
   # python3-mdanalysis 17 MB; lammps with its library and data 66 MB; python3-paraview with

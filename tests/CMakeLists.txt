@@ -29,3 +29,9 @@ foreach(dir ${test_dirs})
     endif()
   endif()
 endforeach()
+
+# Reference tables checked by Python alone (no GoogleTest executable): the exact squeeze of two
+# unequal bubbles and rigid spheres (issue 17) against an independent double-precision recomputation.
+add_test(NAME ReferenceTables.UnequalSqueezeMatchesTheBisphericalSolve
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reference/check_unequal_bubbles.py)
+set_tests_properties(ReferenceTables.UnequalSqueezeMatchesTheBisphericalSolve PROPERTIES TIMEOUT 60)

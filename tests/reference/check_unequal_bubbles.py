@@ -7,7 +7,8 @@ Stimson-Jeffery problem order by order in double precision with numpy (every ord
 once), for rigid spheres (no-slip rows) and for bubbles (shear-free rows, not the closed form), and
 evaluates the two-term bubble asymptote with its own digamma (the recurrence and asymptotic series a
 C++ implementation would use). Every row and column must agree to 1e-9 relative (measured: 1e-10
-at h = 1e-4 a1, 1e-14 at h = a1; double-precision conditioning grows like 1/h).
+at h = 1e-4 a1, 1e-14 at h = a1; double-precision conditioning grows like 1/h). It also holds the
+documented polynomial stand-in for C(beta) to its stated error.
 
     /usr/bin/python3 tests/reference/check_unequal_bubbles.py [table.csv]
 
@@ -91,10 +92,25 @@ def digamma(x):
 def two_term(beta, h):
     """2 (a*/a1) [ln(a*/h) + C(beta)] for a1 = 1 (R_rel/(pi mu a1) near contact)."""
     a_star = beta / (1 + beta)
+    return 2 * a_star * (math.log(a_star / h) + constant(beta))
+
+
+# The polynomial stand-in for C(beta) that docs/polydispersity-laws.md offers (exact at beta = 1 and
+# beta -> infinity): C ~ 2 gamma_E + ln 2 + 2 ln 2 w + w (1 - w) P(w), w = 4 beta/(1 + beta)^2.
+CONSTANT_FIT = (-0.564274, -0.202941, -0.101115, 0.006549, -0.039813)
+CONSTANT_FIT_ERROR = 3e-6  # documented maximum |error| for beta in [1, 20] (measured 2.5e-6)
+
+
+def constant(beta):
     u1 = digamma(beta / (1 + beta)) + EULER_GAMMA
     u2 = digamma(1 / (1 + beta)) + EULER_GAMMA
-    constant = 2 * EULER_GAMMA + math.log(2) - 2 * u1 * u2 / (u1 + u2)
-    return 2 * a_star * (math.log(a_star / h) + constant)
+    return 2 * EULER_GAMMA + math.log(2) - 2 * u1 * u2 / (u1 + u2)
+
+
+def constant_fit(beta):
+    w = 4 * beta / (1 + beta) ** 2
+    poly = sum(c * w ** i for i, c in enumerate(CONSTANT_FIT))
+    return 2 * EULER_GAMMA + math.log(2) + 2 * math.log(2) * w + w * (1 - w) * poly
 
 
 def read_table(path):
@@ -135,6 +151,11 @@ def main(argv):
                       f"recomputed {value!r} (relative {error:.2e} > {TOLERANCE:g})")
     print(f"{len(rows)} rows x {len(COLUMNS) - 2} columns of {path}: worst relative difference "
           f"{worst:.2e} (limit {TOLERANCE:g}), {failures} failures")
+    fit_error = max(abs(constant_fit(b) - constant(b)) for b in (20 ** (k / 200) for k in range(201)))
+    if not fit_error <= CONSTANT_FIT_ERROR:
+        failures += 1
+        print("FAIL", end=" ")
+    print(f"polynomial fit of C(beta), beta 1..20: worst error {fit_error:.2e} (limit {CONSTANT_FIT_ERROR:g})")
     return 1 if failures else 0
 
 

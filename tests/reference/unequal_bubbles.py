@@ -14,7 +14,7 @@ for bubbles and for rigid spheres, with the near-contact two-term form of the bu
 
 It checks itself before writing (and exits 1 if a check fails): truncation and precision
 convergence, the bubble closed form against the general four-coefficient solve, beta = 1 against
-/work/shared/reference/two-sphere-squeeze-exact.csv (both columns, as printed there), the isolated
+tests/interactions/data/two-sphere-squeeze-exact.csv (both columns, as printed there), the isolated
 drags, and the rigid near-contact terms of Jeffrey and Onishi (1984).
 
 Conventions. Sphere 1 (radius a1) is centred on +z, sphere 2 (a2) on -z. U_i and F_i are the z
@@ -33,7 +33,7 @@ import mpmath as mp
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 CSV = os.path.join(HERE, "data", "two_bubble_unequal_squeeze.csv")
-SHARED_EQUAL = "/work/shared/reference/two-sphere-squeeze-exact.csv"
+EQUAL_TABLE = os.path.join(HERE, "..", "interactions", "data", "two-sphere-squeeze-exact.csv")
 
 BETAS = (1, 2, 5)
 GAPS = tuple(10 ** (-k / 4) for k in range(17))  # h/a1 = 1 ... 1e-4, four per decade
@@ -245,8 +245,8 @@ class Checks:
 
 def check_equal_spheres(checks):
     """beta = 1 against the shared reference table, to the digits it prints (12 significant)."""
-    print("beta = 1 against", SHARED_EQUAL)
-    with open(SHARED_EQUAL) as f:
+    print("beta = 1 against", EQUAL_TABLE)
+    with open(EQUAL_TABLE) as f:
         lines = [line for line in f if not line.startswith("#")][1:]
     for line in lines:
         xi, lam_rigid, lam_bubble = (mp.mpf(v) for v in line.split(",")[:3])

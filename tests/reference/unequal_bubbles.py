@@ -10,7 +10,7 @@ h/a1 = 1 down to 1e-4 (4 points per decade) the 2x2 axisymmetric resistance matr
 squeeze resistance R_rel = f / V_rel (equal and opposite forces +-f, relative approach speed V_rel),
 for bubbles and for rigid spheres, with the near-contact two-term form of the bubble R_rel.
 
-    /usr/bin/python3 tests/reference/unequal_bubbles.py          # about 1-2 minutes on one core
+    /usr/bin/python3 tests/reference/unequal_bubbles.py    # 80-95 s of CPU (2.5-4 min wall, shared cores)
 
 It checks itself before writing (and exits 1 if a check fails): truncation and precision
 convergence, the bubble closed form against the general four-coefficient solve, beta = 1 against

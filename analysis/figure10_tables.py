@@ -6,7 +6,8 @@
 Runs `froth table CAMPAIGN --format json --where model.preset=P --where flow.shear_rate=G` once per
 weighting (none: the paper's ordinary least squares; stderr: 1/stderr^2) and prints eta_r +- stderr per
 phi and curve, then c1, c2 and the rms residual of each fit. A point is `failed (k of n)` or
-`pending` where replicas are missing; such points are not fitted.
+`pending` where replicas are missing; such points are not fitted. `drifting N %`: a replica's steady
+window still trends (froth table's 1 % trend test on the block means; N the change across the window).
 """
 import argparse
 import json
@@ -38,6 +39,8 @@ def cell(point):
         text += f" ({point['replicas_failed']} failed)"
     elif missing:
         text += f" ({missing} pending)"
+    if point.get("replicas_drifting") and point.get("drift_relative_change") is not None:
+        text += f" drifting {100 * point['drift_relative_change']:+.0f} %"
     return text
 
 

@@ -40,7 +40,8 @@ def cell(point):
     elif missing:
         text += f" ({missing} pending)"
     if point.get("replicas_drifting") and point.get("drift_relative_change") is not None:
-        text += f" drifting {100 * point['drift_relative_change']:+.0f} %"
+        percent = 100 * point["drift_relative_change"]
+        text += f" drifting {percent:+.1f} %" if abs(percent) < 9.95 else f" drifting {percent:+.0f} %"
     return text
 
 

@@ -50,10 +50,33 @@ namespace {
 using Vector = Eigen::VectorXd;
 
 // The far field's phi: what the box actually holds (the paper's construction rounds the base-box
-// count, so it differs slightly from the requested particles.phi); the case's phi without a box.
-double volume_fraction(const Case& c, const LeesEdwardsBox& box, const Positions& positions) {
+// count, so it differs slightly from the requested particles.phi); the case's phi without a box. With
+// mixed radii the total: sum of (4/3) pi a_i^3 over V.
+double volume_fraction(const Case& c, const LeesEdwardsBox& box, const std::vector<double>& radii,
+                       bool monodisperse) {
   if (!box.periodic()) return c.particles.phi;
-  return static_cast<double>(positions.size()) * sphere_volume(c.particles.radius) / box.volume();
+  if (monodisperse) return static_cast<double>(radii.size()) * sphere_volume(c.particles.radius) / box.volume();
+  double volume = 0;
+  for (const double a : radii) volume += sphere_volume(a);
+  return volume / box.volume();
+}
+
+// One radius per particle (empty: all particles.radius), each positive and finite.
+std::vector<double> checked_radii(const Case& c, std::size_t count, std::vector<double> radii) {
+  if (radii.empty()) radii.assign(count, c.particles.radius);
+  if (radii.size() != count)
+    throw std::invalid_argument("dynamics: " + std::to_string(radii.size()) + " radii for " + std::to_string(count) +
+                                " particles");
+  for (std::size_t i = 0; i < count; ++i)
+    if (!(radii[i] > 0) || !std::isfinite(radii[i]))
+      throw std::invalid_argument("dynamics: the radius of particle " + std::to_string(i) + " is " +
+                                  std::to_string(radii[i]) + " (must be a positive number)");
+  return radii;
+}
+
+// Every particle at the reference radius: the monodisperse formulas (and their bits) apply.
+bool all_at(const std::vector<double>& radii, double radius) {
+  return std::all_of(radii.begin(), radii.end(), [&](double a) { return a == radius; });
 }
 
 std::string format_number(double value, int precision = 4) {
@@ -80,13 +103,16 @@ class DynamicsImpl final : public Dynamics::Impl {
   DynamicsImpl(const Case& c, const LeesEdwardsBox& box, Positions positions, std::vector<double> radii)
       : case_(c),
         box_(box),
-        radius_(monodisperse_radius(c, positions.size(), radii)),
-        radii_(std::move(radii)),
+        radius_(c.particles.radius),
+        radii_(checked_radii(c, positions.size(), std::move(radii))),
+        monodisperse_(all_at(radii_, radius_)),
+        largest_radius_(radii_.empty() ? radius_ : *std::max_element(radii_.begin(), radii_.end())),
         viscosity_(c.flow.viscosity),
         lubrication_(make_lubrication_model(c)),
         direct_(make_direct_forces(c)),
-        far_field_(far_field_coefficients(c.model.far_field, radius_, viscosity_, volume_fraction(c, box, positions))),
+        far_field_(per_particle_far_field(volume_fraction(c, box, radii_, monodisperse_))),
         neighbours_(interaction_range(), 0.3 * c.particles.radius) {
+    if (!monodisperse_) check_mixed_radii();
     state_.positions = std::move(positions);
     const std::size_t n = state_.positions.size();
     state_.velocities.assign(n, Vec3::Zero());
@@ -98,7 +124,7 @@ class DynamicsImpl final : public Dynamics::Impl {
     for (std::size_t i = 0; i < n; ++i) box_.wrap(state_.positions[i], state_.images[i], state_.lees_edwards_shift[i]);
     strain_rate_ = Mat3::Zero();
     strain_rate_(0, 1) = strain_rate_(1, 0) = 0.5 * box_.shear_rate();
-    for (const auto& law : direct_) direct_cutoff_.push_back(law->cutoff());
+    for (const auto& law : direct_) direct_cutoff_.push_back(law->cutoff(largest_radius_, largest_radius_));
     range_squared_ = interaction_range() * interaction_range();
   }
 
@@ -166,9 +192,8 @@ class DynamicsImpl final : public Dynamics::Impl {
   std::vector<Mat3> particle_stress() const override {
     const std::size_t n = state_.positions.size();
     std::vector<Mat3> sigma(n);
-    const Mat3 stresslet = far_field_.stresslet * strain_rate_;
     for (std::size_t i = 0; i < n; ++i) {
-      sigma[i] = stresslet;
+      sigma[i] = far_field_[i].stresslet * strain_rate_;
       if (i < particle_virial_.size()) sigma[i] += particle_virial_[i];
       sigma[i] /= sphere_volume(radii_[i]);
     }
@@ -193,11 +218,43 @@ class DynamicsImpl final : public Dynamics::Impl {
   }
 
  private:
+  // The largest pair's: every law's reach grows with a_1 + a_2.
   double interaction_range() const {
-    double range = lubrication_ ? 2 * radius_ + case_.model.h_cut : 0.0;  // +inf without a cutoff
-    for (const auto& law : direct_) range = std::max(range, law->cutoff());
+    const double a = largest_radius_;
+    double range = lubrication_ ? a + a + case_.model.h_cut : 0.0;  // +inf without a cutoff
+    for (const auto& law : direct_) range = std::max(range, law->cutoff(a, a));
     // The overlap rule needs the closest pairs even when nothing else acts.
-    return std::max(range, 2 * radius_);
+    return std::max(range, a + a);
+  }
+
+  // Drag, spin resistance and stresslet of each particle from its own radius, at the total phi.
+  std::vector<FarFieldCoefficients> per_particle_far_field(double phi) const {
+    const FarFieldCoefficients reference = far_field_coefficients(case_.model.far_field, radius_, viscosity_, phi);
+    std::vector<FarFieldCoefficients> out(radii_.size(), reference);
+    if (!monodisperse_)
+      for (std::size_t i = 0; i < radii_.size(); ++i)
+        out[i] = far_field_coefficients(case_.model.far_field, radii_[i], viscosity_, phi);
+    return out;
+  }
+
+  // Mixed radii: every law must have a two-radius form, and no active coefficient may be <= 0 at the
+  // outer cutoff for any pair (physics.md 4); the extreme pairs bound it (docs/polydispersity-laws.md).
+  void check_mixed_radii() const {
+    if (!lubrication_) return;
+    if (const auto refusal = lubrication_->mixed_radii_refusal()) throw CaseError(refusal->path, refusal->reason);
+    const double h_cut = case_.model.h_cut;
+    if (!std::isfinite(h_cut)) return;  // the squeeze scene checks its own initial gap
+    const double smallest = *std::min_element(radii_.begin(), radii_.end());
+    for (const auto& [a_1, a_2] : {std::pair{smallest, smallest}, std::pair{smallest, largest_radius_},
+                                   std::pair{largest_radius_, largest_radius_}}) {
+      const double gap = floored_gap(a_1 + a_2 + h_cut, a_1, a_2, case_.model.h_min, case_.model.gap_floor);
+      const LubricationCoefficients k = lubrication_->coefficients(PairGeometry{a_1 + a_2 + h_cut, gap, a_1, a_2});
+      const bool rotation = Dof == 6 && lubrication_->couples_rotation();
+      if (k.squeeze > 0 && (!rotation || (k.slide > 0 && k.pump > 0))) continue;
+      throw CaseError("model.h_cut", "must be below the gap at which the " + lubrication_->name() +
+                                         " coefficients of the pair of radii " + format_number(a_1) + " and " +
+                                         format_number(a_2) + " turn <= 0 (got " + format_number(h_cut) + ")");
+    }
   }
 
   static void wrap_copy(Positions& x, const LeesEdwardsBox& box) {
@@ -283,7 +340,7 @@ class DynamicsImpl final : public Dynamics::Impl {
       const Vec3 r = box.minimum_image(x[p.j] - x[p.i]);
       const double distance_squared = r.squaredNorm();
       if (distance_squared > range_squared_) {  // in the list's skin: only a candidate for the closest pair
-        if (measure != Measure::nothing) record_closest(p, distance_squared);
+        if (measure != Measure::nothing) record_closest(p, scaled_distance_squared(p, distance_squared));
         continue;
       }
       const double distance = std::sqrt(distance_squared);
@@ -303,13 +360,22 @@ class DynamicsImpl final : public Dynamics::Impl {
     particle_virial_.assign(state_.positions.size(), Mat3::Zero());
     direct_virial_.assign(direct_.size(), Mat3::Zero());
     stress_ = StressParts{};
-    stress_.stresslet =
-        far_field_.stresslet * strain_rate_ * static_cast<double>(state_.positions.size()) / box_volume(box);
+    if (monodisperse_) {
+      stress_.stresslet = reference_stresslet() * strain_rate_ * static_cast<double>(state_.positions.size()) /
+                          box_volume(box);
+      return;
+    }
+    double stresslet_sum = 0;
+    for (const FarFieldCoefficients& f : far_field_) stresslet_sum += f.stresslet;
+    stress_.stresslet = stresslet_sum * strain_rate_ / box_volume(box);
   }
 
+  double reference_stresslet() const { return far_field_.empty() ? 0.0 : far_field_.front().stresslet; }
+
   LubricationCoefficients coefficients_of(const LubricatedPair& pair) const {
-    const double gap = floored_gap(pair.distance, radius_, case_.model.h_min, case_.model.gap_floor);
-    return lubrication_->coefficients(pair.distance, gap);
+    const double a_1 = radii_[pair.i], a_2 = radii_[pair.j];
+    const double gap = floored_gap(pair.distance, a_1, a_2, case_.model.h_min, case_.model.gap_floor);
+    return lubrication_->coefficients(PairGeometry{pair.distance, gap, a_1, a_2});
   }
 
   PairResistanceBlocks<Dof> resistance_of(const LubricatedPair& pair) const {
@@ -325,33 +391,28 @@ class DynamicsImpl final : public Dynamics::Impl {
 
   double contact_distance(const PairIndex& p) const { return radii_[p.i] + radii_[p.j]; }
 
-  static double monodisperse_radius(const Case& c, std::size_t count, std::vector<double>& radii) {
-    const double a = c.particles.radius;
-    if (radii.empty()) radii.assign(count, a);
-    if (radii.size() != count)
-      throw std::invalid_argument("dynamics: " + std::to_string(radii.size()) + " radii for " + std::to_string(count) +
-                                  " particles");
-    for (double r : radii)
-      if (std::abs(r - a) > 1e-12 * a)
-        throw std::invalid_argument("particles have mixed radii (" + format_number(r) + " and " + format_number(a) +
-                                    "): only monodisperse suspensions are implemented");
-    return a;
-  }
-
   double box_volume(const LeesEdwardsBox& box) const {
     return box.periodic() ? box.volume() : 1.0;  // open scenes report no bulk stress
   }
 
-  void record_closest(const PairIndex& p, double distance_squared) {
-    if (distance_squared >= closest_squared_) return;
-    closest_squared_ = distance_squared;
-    statistics_.min_centre_distance = std::sqrt(distance_squared);
+  // The centre distance scaled to a pair of reference radii, r 2a / (a_i + a_j), squared: what the
+  // closest pair and the overlap rule compare (r itself at equal radii).
+  double scaled_distance_squared(const PairIndex& p, double distance_squared) const {
+    if (monodisperse_) return distance_squared;
+    const double scale = 2.0 * radius_ / contact_distance(p);
+    return distance_squared * scale * scale;
+  }
+
+  void record_closest(const PairIndex& p, double scaled_squared) {
+    if (scaled_squared >= closest_squared_) return;
+    closest_squared_ = scaled_squared;
+    statistics_.min_centre_distance = std::sqrt(scaled_squared);
     statistics_.closest_i = p.i;
     statistics_.closest_j = p.j;
   }
 
   void record_statistics(const PairIndex& p, double distance_squared, double distance) {
-    record_closest(p, distance_squared);
+    record_closest(p, scaled_distance_squared(p, distance_squared));
     if (distance < contact_distance(p)) {
       ++statistics_.overlapping_pairs;
       statistics_.deepest_overlap = std::max(statistics_.deepest_overlap, contact_distance(p) - distance);
@@ -364,12 +425,13 @@ class DynamicsImpl final : public Dynamics::Impl {
     if (direct_.empty()) return;
     const Vec3 n = r / distance;
     double magnitude_sum = 0;
+    const double a_1 = radii_[p.i], a_2 = radii_[p.j];
     for (std::size_t k = 0; k < direct_.size(); ++k) {
-      if (distance >= direct_cutoff_[k]) continue;
-      const double magnitude = direct_[k]->normal_force(distance);
+      if (distance >= direct_cutoff_[k]) continue;  // the largest pair's cutoff; the law checks its own
+      const double magnitude = direct_[k]->normal_force(distance, a_1, a_2);
       magnitude_sum += magnitude;
       if (measure == Measure::stress) direct_virial_[k] += r * (-magnitude * n).transpose();
-      if (measure != Measure::nothing && direct_[k]->at_cap(distance)) ++statistics_.pairs_at_cap;
+      if (measure != Measure::nothing && direct_[k]->at_cap(distance, a_1, a_2)) ++statistics_.pairs_at_cap;
     }
     if (magnitude_sum == 0) return;
     const Vec3 force_on_1 = -magnitude_sum * n;
@@ -437,8 +499,8 @@ class DynamicsImpl final : public Dynamics::Impl {
     }
     for (int i = 0; i < n; ++i) {
       auto& block = matrix_.diagonal(i);
-      block.template topLeftCorner<3, 3>() += far_field_.drag * Mat3::Identity();
-      if constexpr (Dof == 6) block.template bottomRightCorner<3, 3>() += far_field_.spin * Mat3::Identity();
+      block.template topLeftCorner<3, 3>() += far_field_[i].drag * Mat3::Identity();
+      if constexpr (Dof == 6) block.template bottomRightCorner<3, 3>() += far_field_[i].spin * Mat3::Identity();
     }
   }
 
@@ -457,7 +519,7 @@ class DynamicsImpl final : public Dynamics::Impl {
       Eigen::Matrix<double, 2 * Dof, 1> pair_velocity;
       pair_velocity << velocity.template segment<Dof>(Dof * pair.i), velocity.template segment<Dof>(Dof * pair.j);
       pair_forces_[k] = pair_force<Dof>(coefficients, pair.r / pair.distance, strain_rate_, pair_velocity);
-      squeeze_stiffness_[k] = squeeze_mode_stiffness(coefficients);
+      squeeze_stiffness_[k] = monodisperse_ ? squeeze_mode_stiffness(coefficients) : squeeze_mode_rate(pair, coefficients);
     }
     for (int k = 0; k < count; ++k) {  // serial: a fixed summation order
       const LubricatedPair& pair = lubricated_[k];
@@ -466,8 +528,9 @@ class DynamicsImpl final : public Dynamics::Impl {
       if (measure == Measure::stress) add_lubrication_virial(pair, pair_forces_[k].template head<3>());
     }
     for (std::size_t i = 0; i < state_.positions.size(); ++i) {
-      force.template segment<3>(Dof * i) -= far_field_.drag * velocity.template segment<3>(Dof * i);
-      if constexpr (Dof == 6) force.template segment<3>(Dof * i + 3) -= far_field_.spin * velocity.template segment<3>(Dof * i + 3);
+      force.template segment<3>(Dof * i) -= far_field_[i].drag * velocity.template segment<3>(Dof * i);
+      if constexpr (Dof == 6)
+        force.template segment<3>(Dof * i + 3) -= far_field_[i].spin * velocity.template segment<3>(Dof * i + 3);
     }
   }
 
@@ -485,18 +548,28 @@ class DynamicsImpl final : public Dynamics::Impl {
   // term moves along n: v^T R v = a_sq (n.n + n.n)^2 / 2 = 2 a_sq.
   static double squeeze_mode_stiffness(const LubricationCoefficients& c) { return 2.0 * c.squeeze; }
 
+  // Mixed radii (masses m_i, m_j, drags R_i, R_j): the same bound as a rate, the Rayleigh quotient of
+  // M^-1 R for the squeeze mode v = (n / m_i, -n / m_j), a_sq (1/m_i + 1/m_j) + (R_i/m_i^2 + R_j/m_j^2) /
+  // (1/m_i + 1/m_j); velocity Verlet needs dt times it below 2. Equal masses: (2 a_sq + R0) / m.
+  double squeeze_mode_rate(const LubricatedPair& pair, const LubricationCoefficients& c) const {
+    const double inv_1 = 1.0 / masses_[pair.i], inv_2 = 1.0 / masses_[pair.j];
+    const double drag = far_field_[pair.i].drag * inv_1 * inv_1 + far_field_[pair.j].drag * inv_2 * inv_2;
+    return c.squeeze * (inv_1 + inv_2) + drag / (inv_1 + inv_2);
+  }
+
   // Fails when the explicit step is certainly unstable, naming the pair, before the run blows up into
   // a symptom (overlaps, coincident or non-finite positions).
   void check_explicit_stability(double dt, double mass) const {
     if (squeeze_stiffness_.empty()) return;
     const auto stiffest = std::max_element(squeeze_stiffness_.begin(), squeeze_stiffness_.end());
-    const double stiffness = *stiffest + far_field_.drag;
-    if (dt * stiffness < 2 * mass) return;
+    // The time-step limit 2 m / k of the stiffest pair (monodisperse: its stiffness k per common mass).
+    const double limit = monodisperse_ ? 2 * mass / (*stiffest + reference_drag()) : 2 / *stiffest;
+    if (monodisperse_ ? dt * (*stiffest + reference_drag()) < 2 * mass : dt < limit) return;
     const LubricatedPair& pair = lubricated_[stiffest - squeeze_stiffness_.begin()];
     const double gap = pair.distance - radii_[pair.i] - radii_[pair.j];
     throw SimulationFailure("inertial step unstable at step " + std::to_string(state_.step) + ", strain " +
                             format_number(box_.strain()) + ": run.dt " + format_number(dt) +
-                            " exceeds the limit 2 m / k = " + format_number(2 * mass / stiffness, 3) +
+                            " exceeds the limit 2 m / k = " + format_number(limit, 3) +
                             " of the squeeze mode of particles " + std::to_string(pair.i) + " and " +
                             std::to_string(pair.j) + " (gap " + format_number(gap / radius_, 3) +
                             " a); reduce run.dt or raise model.h_min");
@@ -527,30 +600,38 @@ class DynamicsImpl final : public Dynamics::Impl {
     for (std::size_t k = 0; k < direct_.size(); ++k) stress_.direct[direct_[k]->name()] = direct_virial_[k] / volume;
   }
 
+  // The limit applies to each pair scaled by (a_i + a_j) / (2a): min_centre_distance is scaled so.
   void check_overlap_rule(const LeesEdwardsBox& box) const {
     const double limit = case_.run.max_overlap_distance;
     if (limit <= 0 || statistics_.min_centre_distance >= limit) return;
+    const std::string unit = monodisperse_ ? " d" : " (a_i + a_j)";
     throw SimulationFailure("centre distance " + format_number(statistics_.min_centre_distance / (2 * radius_), 3) +
-                            " d between particles " + std::to_string(statistics_.closest_i) + " and " +
+                            unit + " between particles " + std::to_string(statistics_.closest_i) + " and " +
                             std::to_string(statistics_.closest_j) + " at strain " + format_number(box.strain(), 3) +
-                            " (limit run.max_overlap_distance = " + format_number(limit / (2 * radius_), 3) + " d)");
+                            " (limit run.max_overlap_distance = " + format_number(limit / (2 * radius_), 3) + unit +
+                            ")");
   }
 
   // Explicit velocity Verlet with inertia and no solve (physics.md 3, `inertial`).
   SolveReport step_inertial(double dt, Measure measure);
 
+  double reference_drag() const { return far_field_.empty() ? 0.0 : far_field_.front().drag; }
+
   Case case_;
   LeesEdwardsBox box_;
-  double radius_;               // the common radius the monodisperse formulas use
+  double radius_;               // the reference radius (particles.radius): lengths scale with it
   std::vector<double> radii_;   // per particle
+  bool monodisperse_;           // every radius is radius_: the one-radius formulas, bit for bit
+  double largest_radius_;
   double viscosity_;
   std::unique_ptr<LubricationModel> lubrication_;
   std::vector<std::unique_ptr<DirectForceLaw>> direct_;
   std::vector<double> direct_cutoff_;  // per law, read once per pair
   double range_squared_ = 0;           // beyond it no force acts: the pair is only in the list's skin
   double closest_squared_ = INFINITY;  // this evaluation's closest pair, squared
-  FarFieldCoefficients far_field_;
+  std::vector<FarFieldCoefficients> far_field_;  // per particle, from its own radius
   NeighbourList neighbours_;
+  std::vector<double> masses_;                   // `inertial` with mixed radii, per particle
   Mat3 strain_rate_;
   DynamicsState state_;
   Positions displacement_since_build_;
@@ -577,8 +658,13 @@ class DynamicsImpl final : public Dynamics::Impl {
 template <int Dof>
 SolveReport DynamicsImpl<Dof>::step_inertial(double dt, Measure measure) {
   // Forces at (x, U') with U' the current disturbance velocities: F = b - R X'.
-  const double mass = case_.run.density * sphere_volume(radius_);  // monodisperse: one mass
+  // One mass and moment of inertia when monodisperse, else each particle's own.
+  const double mass = case_.run.density * sphere_volume(radius_);
   const double moment = 0.4 * mass * radius_ * radius_;
+  if (!monodisperse_ && masses_.size() != radii_.size()) {
+    masses_.resize(radii_.size());
+    for (std::size_t i = 0; i < radii_.size(); ++i) masses_[i] = case_.run.density * sphere_volume(radii_[i]);
+  }
   // Into force_, then swapped into inertial_acceleration_: no allocation per step.
   auto update_acceleration = [&](Measure level) {
     update_neighbours(state_.positions, box_);
@@ -596,9 +682,11 @@ SolveReport DynamicsImpl<Dof>::step_inertial(double dt, Measure measure) {
     if (level == Measure::stress) finish_stress(box_);
     // Disturbance velocity changes also because the particle samples u_inf at a moving y.
     for (std::size_t i = 0; i < state_.positions.size(); ++i) {
-      force.template segment<3>(Dof * i) /= mass;
+      const double m = monodisperse_ ? mass : masses_[i];
+      force.template segment<3>(Dof * i) /= m;
       force(Dof * i) -= box_.shear_rate() * state_.velocities[i].y();
-      if constexpr (Dof == 6) force.template segment<3>(Dof * i + 3) /= moment;
+      if constexpr (Dof == 6)
+        force.template segment<3>(Dof * i + 3) /= monodisperse_ ? moment : 0.4 * m * radii_[i] * radii_[i];
     }
     inertial_acceleration_.swap(force);
   };

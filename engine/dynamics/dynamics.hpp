@@ -15,13 +15,16 @@
 
 namespace froth {
 
-// Pair statistics over the current neighbour list (physics.md 7 validity).
+// Pair statistics over the current neighbour list (physics.md 7 validity). With mixed radii each
+// pair's centre distance is scaled to a pair of reference radii a, r 2a / (a_i + a_j) (r itself at
+// equal radii): that is what the closest pair and run.max_overlap_distance compare
+// (docs/polydispersity-laws.md).
 struct PairStatistics {
-  double min_centre_distance = INFINITY;
+  double min_centre_distance = INFINITY;  // smallest r 2a / (a_i + a_j)
   int closest_i = -1;
   int closest_j = -1;
-  int overlapping_pairs = 0;  // r < 2a
-  double deepest_overlap = 0; // max (2a - r) over overlapping pairs, >= 0
+  int overlapping_pairs = 0;  // r < a_i + a_j
+  double deepest_overlap = 0; // max (a_i + a_j - r) over overlapping pairs, >= 0
   int pairs_at_cap = 0;       // direct-force laws at their cap (elastic deflection)
 };
 
@@ -47,9 +50,11 @@ struct DynamicsState {
 
 class Dynamics {
  public:
-  // `radii`: one per particle, or empty for all particles.radius. The radius is a per-particle
-  // property (polydisperse suspensions are the next step); the formulas are monodisperse, so mixed
-  // radii are refused (std::invalid_argument).
+  // `radii`: one per particle, or empty for all particles.radius (the reference radius a). Mixed radii
+  // take each pair's two-radius laws, each particle's own far field and volume
+  // (docs/polydispersity-laws.md); a model without a two-radius form is refused (CaseError naming its
+  // key), as is an h_cut at which a pair's coefficient turns <= 0. A wrong count or a radius <= 0 is
+  // std::invalid_argument.
   Dynamics(const Case& c, const LeesEdwardsBox& box, Positions positions, std::vector<double> radii = {});
   ~Dynamics();
   Dynamics(Dynamics&&) noexcept;

@@ -2,6 +2,10 @@
 // h_min and each surface deflects by delta = min((2a + h_min - r)/2, delta_max);
 // F = E delta sqrt(a (2 h_min + delta)). Energy = integral of F from r to the onset (zero there,
 // continuous, linear beyond the cap), so force = -d energy / dr wherever the law acts.
+// Unequal radii (docs/polydispersity-laws.md): the film distance is a_1 + a_2 + h_min (onset
+// `overlap`: a_1 + a_2), delta = min((a_1 + a_2 + h_min - r)/2, delta_max) and the radius in the
+// contact law is the pair's a_12 = 2 a_1 a_2 / (a_1 + a_2) (Hertz's reduced radius, doubled so that
+// a_12 = a at equal radii).
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -16,47 +20,73 @@ namespace {
 class ElasticDeflection final : public DirectForceLaw {
  public:
   ElasticDeflection(const ElasticParams& p, double radius, double h_min)
-      : signed_modulus_(p.sign == "published" ? -p.E : p.E),
-        radius_(radius),
+      : DirectForceLaw(radius),
+        signed_modulus_(p.sign == "published" ? -p.E : p.E),
         h_min_(h_min),
         delta_max_(p.delta_max),
-        film_distance_(2.0 * radius + h_min),
-        onset_(p.onset == "overlap" ? 2.0 * radius : film_distance_),
-        onset_primitive_(primitive(deflection(onset_))) {}
+        overlap_onset_(p.onset == "overlap"),
+        reference_(pair(radius, radius)) {}
 
-  double normal_force(double r) const override {
-    if (r >= onset_) return 0.0;
-    return signed_modulus_ * magnitude_per_modulus(std::min(deflection(r), delta_max_));
+  double normal_force(double r, double radius_1, double radius_2) const override {
+    const Pair q = pair_of(radius_1, radius_2);
+    if (r >= q.onset) return 0.0;
+    return signed_modulus_ * magnitude_per_modulus(q, std::min(deflection(q, r), delta_max_));
   }
-  double energy(double r) const override {
-    if (r >= onset_) return 0.0;
-    return signed_modulus_ * (primitive(deflection(r)) - onset_primitive_);
+  double energy(double r, double radius_1, double radius_2) const override {
+    const Pair q = pair_of(radius_1, radius_2);
+    if (r >= q.onset) return 0.0;
+    return signed_modulus_ * (primitive(q, deflection(q, r)) - q.onset_primitive);
   }
-  double cutoff() const override { return onset_; }
-  bool at_cap(double r) const override { return r < onset_ && deflection(r) >= delta_max_; }
+  double cutoff(double radius_1, double radius_2) const override { return pair_of(radius_1, radius_2).onset; }
+  bool at_cap(double r, double radius_1, double radius_2) const override {
+    const Pair q = pair_of(radius_1, radius_2);
+    return r < q.onset && deflection(q, r) >= delta_max_;
+  }
   std::string name() const override { return "elastic"; }
 
  private:
-  double deflection(double r) const { return 0.5 * (film_distance_ - r); }
-  double magnitude_per_modulus(double delta) const {
-    return delta * std::sqrt(radius_ * (2.0 * h_min_ + delta));
+  // What the law needs of a pair: its film distance, onset, contact radius and the energy at onset.
+  struct Pair {
+    double film_distance, onset, radius, onset_primitive;
+  };
+
+  Pair pair(double radius_1, double radius_2) const {
+    Pair q;
+    const double contact = radius_1 + radius_2;
+    q.film_distance = contact + h_min_;
+    q.onset = overlap_onset_ ? contact : q.film_distance;
+    q.radius = radius_1 == radius_2 ? radius_1 : 2.0 * radius_1 * radius_2 / contact;
+    q.onset_primitive = 0;
+    q.onset_primitive = primitive(q, deflection(q, q.onset));
+    return q;
+  }
+  Pair pair_of(double radius_1, double radius_2) const {
+    const double a = reference_radius();
+    return radius_1 == a && radius_2 == a ? reference_ : pair(radius_1, radius_2);
+  }
+
+  static double deflection(const Pair& q, double r) { return 0.5 * (q.film_distance - r); }
+  double magnitude_per_modulus(const Pair& q, double delta) const {
+    return delta * std::sqrt(q.radius * (2.0 * h_min_ + delta));
   }
   // P(delta) = integral over r of F/E, as a function of the uncapped deflection: dr = -2 d delta.
   // Below the cap: 2 int_0^delta d sqrt(a (2 h_min + d)) dd; beyond it the force is constant.
-  double primitive(double delta) const {
+  double primitive(const Pair& q, double delta) const {
     const double capped = std::min(delta, delta_max_);
     const double beyond = std::max(delta - delta_max_, 0.0);
-    return 2.0 * (uncapped_primitive(capped) - uncapped_primitive(0.0)) +
-           2.0 * magnitude_per_modulus(delta_max_) * beyond;
+    return 2.0 * (uncapped_primitive(q, capped) - uncapped_primitive(q, 0.0)) +
+           2.0 * magnitude_per_modulus(q, delta_max_) * beyond;
   }
   // int d sqrt(a u) dd with u = 2 h_min + d: sqrt(a) [(2/5) u^(5/2) - (4/3) h_min u^(3/2)].
-  double uncapped_primitive(double delta) const {
+  double uncapped_primitive(const Pair& q, double delta) const {
     const double u = 2.0 * h_min_ + delta;
     const double u32 = u * std::sqrt(u);
-    return std::sqrt(radius_) * (0.4 * u32 * u - (4.0 / 3.0) * h_min_ * u32);
+    return std::sqrt(q.radius) * (0.4 * u32 * u - (4.0 / 3.0) * h_min_ * u32);
   }
 
-  double signed_modulus_, radius_, h_min_, delta_max_, film_distance_, onset_, onset_primitive_;
+  double signed_modulus_, h_min_, delta_max_;
+  bool overlap_onset_;
+  Pair reference_;
 };
 
 }  // namespace

@@ -1,5 +1,8 @@
 // Lennard-Jones 9-6 (paper Eq. 3.15, LAMMPS lj96/cut). Energy unshifted as in LAMMPS's default, so
 // it is zero at r = sigma and jumps to 0 at the cutoff; inside, force = -d energy / dr.
+// Unequal radii (docs/polydispersity-laws.md): sigma and the cutoff scale with the pair's mean
+// diameter, sigma_12 = sigma (a_1 + a_2) / (2a), cutoff_12 = cutoff (a_1 + a_2) / (2a); epsilon is
+// unchanged.
 #include <cmath>
 #include <memory>
 
@@ -11,22 +14,24 @@ namespace {
 
 class LennardJones96 final : public DirectForceLaw {
  public:
-  explicit LennardJones96(const LennardJonesParams& p)
-      : four_epsilon_(4.0 * p.epsilon), sigma_(p.sigma), cutoff_(p.cutoff) {}
+  LennardJones96(const LennardJonesParams& p, double radius)
+      : DirectForceLaw(radius), four_epsilon_(4.0 * p.epsilon), sigma_(p.sigma), cutoff_(p.cutoff) {}
 
-  double normal_force(double r) const override {
-    if (r >= cutoff_) return 0.0;
-    const double s3 = cube(sigma_ / r);
+  double normal_force(double r, double radius_1, double radius_2) const override {
+    const double scale = pair_scale(radius_1, radius_2);
+    if (r >= cutoff_ * scale) return 0.0;
+    const double s3 = cube(sigma_ * scale / r);
     const double s6 = s3 * s3;
     return four_epsilon_ / r * (9.0 * s6 * s3 - 6.0 * s6);
   }
-  double energy(double r) const override {
-    if (r >= cutoff_) return 0.0;
-    const double s3 = cube(sigma_ / r);
+  double energy(double r, double radius_1, double radius_2) const override {
+    const double scale = pair_scale(radius_1, radius_2);
+    if (r >= cutoff_ * scale) return 0.0;
+    const double s3 = cube(sigma_ * scale / r);
     const double s6 = s3 * s3;
     return four_epsilon_ * (s6 * s3 - s6);
   }
-  double cutoff() const override { return cutoff_; }
+  double cutoff(double radius_1, double radius_2) const override { return cutoff_ * pair_scale(radius_1, radius_2); }
   std::string name() const override { return "lj"; }
 
  private:
@@ -38,7 +43,7 @@ class LennardJones96 final : public DirectForceLaw {
 
 std::unique_ptr<DirectForceLaw> make_lj96(const Case& c) {
   if (!c.model.lj || c.model.lj->epsilon == 0.0) return nullptr;
-  return std::make_unique<LennardJones96>(*c.model.lj);
+  return std::make_unique<LennardJones96>(*c.model.lj, c.particles.radius);
 }
 
 }  // namespace froth

@@ -5,6 +5,8 @@
 //   pump   published = full / 4;
 //   lever  published = a (contact point), full = r/2 (midpoint).
 // Bubble `exact` and `published` differ in the squeeze (a model choice) and the lever.
+// Unequal radii (docs/polydispersity-laws.md): the contact lever is l_i = a_i, the midpoint lever of a
+// contact model l_i = r a_i / (a_1 + a_2); the published slide has no two-radius form (refused).
 #include <memory>
 
 #include "engine/case/case.hpp"
@@ -22,11 +24,16 @@ class ErratumSwitches final : public LubricationModel {
   };
 
   ErratumSwitches(std::unique_ptr<LubricationModel> model, double radius, Switches switches)
-      : model_(std::move(model)), radius_(radius), switches_(switches) {}
+      : LubricationModel(radius),
+        model_(std::move(model)),
+        radius_(radius),
+        own_midpoint_(own_lever_arm(model_->name()) == "midpoint"),
+        switches_(switches) {}
 
-  LubricationCoefficients coefficients(double r, double gap) const override {
-    LubricationCoefficients k = model_->coefficients(r, gap);
-    if (switches_.midpoint_lever) k.lever = *switches_.midpoint_lever ? 0.5 * r : radius_;
+  LubricationCoefficients coefficients(const PairGeometry& pair) const override {
+    LubricationCoefficients k = model_->coefficients(pair);
+    if (switches_.midpoint_lever) set_lever(k, pair, *switches_.midpoint_lever);
+    const double r = pair.r;
     const double half_r_squared = 0.25 * r * r;
     if (switches_.slide_power_of_half_r > 0) k.slide *= half_r_squared;
     if (switches_.slide_power_of_half_r < 0) k.slide /= half_r_squared;
@@ -35,10 +42,31 @@ class ErratumSwitches final : public LubricationModel {
   }
   bool couples_rotation() const override { return model_->couples_rotation(); }
   std::string name() const override { return model_->name(); }
+  std::optional<Refusal> mixed_radii_refusal() const override {
+    if (switches_.slide_power_of_half_r != 0)
+      return Refusal{"model.sphere_slide",
+                     "the published slide form (a_sh (r/2)^2 applied at the contact point) is monodisperse and "
+                     "has no two-radius form; mixed radii take the full slide"};
+    return model_->mixed_radii_refusal();
+  }
 
  private:
+  // Equal radii: r/2 or a (physics.md 4). A switch to the model's own form keeps its levers.
+  void set_lever(LubricationCoefficients& k, const PairGeometry& pair, bool midpoint) const {
+    if (midpoint == own_midpoint_) return;
+    if (at_reference_radius(pair)) {
+      k.lever = midpoint ? 0.5 * pair.r : radius_;
+      k.lever_split = 0;
+      return;
+    }
+    const double a_1 = pair.radius_1, a_2 = pair.radius_2;
+    k.lever = midpoint ? 0.5 * pair.r : 0.5 * (a_1 + a_2);
+    k.lever_split = midpoint ? 0.5 * pair.r * (a_1 - a_2) / (a_1 + a_2) : 0.5 * (a_1 - a_2);
+  }
+
   std::unique_ptr<LubricationModel> model_;
   double radius_;
+  bool own_midpoint_;
   Switches switches_;
 };
 

@@ -1,9 +1,13 @@
 // Sphere `full` (physics.md 4, the default): Jeffrey-Onishi singular terms with their xi L parts and
-// the midpoint lever l = r/2, which makes the pair's relative velocities frame invariant.
+// a midpoint lever (l_1 + l_2 = r), which makes the pair's relative velocities frame invariant. Equal
+// radii: l_1 = l_2 = r/2. Unequal radii (docs/polydispersity-laws.md): the same terms for the radius
+// ratio (jeffrey_onishi.hpp), and the lever split at which the slide and pump reproduce Jeffrey and
+// Onishi's Y^B and Y^C as well as Y^A.
 #include <cmath>
 #include <memory>
 
 #include "engine/case/case.hpp"
+#include "engine/interactions/jeffrey_onishi.hpp"
 #include "engine/interactions/lubrication.hpp"
 #include "engine/interactions/sphere_squeeze.hpp"
 
@@ -13,25 +17,41 @@ namespace {
 class SphereFull final : public LubricationModel {
  public:
   SphereFull(double radius, double viscosity)
-      : inv_radius_(1.0 / radius),
+      : LubricationModel(radius),
+        inv_radius_(1.0 / radius),
         squeeze_scale_(6.0 * pi * viscosity * radius),
         slide_scale_(pi * viscosity * radius),
-        pump_scale_(8.0 * pi * viscosity * radius * radius * radius) {}
+        pump_scale_(8.0 * pi * viscosity * radius * radius * radius),
+        six_pi_mu_(6.0 * pi * viscosity),
+        pi_mu_(pi * viscosity) {}
 
-  LubricationCoefficients coefficients(double r, double gap) const override {
-    const double xi = gap * inv_radius_;
+  LubricationCoefficients coefficients(const PairGeometry& pair) const override {
+    if (!at_reference_radius(pair)) return unequal(pair);
+    const double xi = pair.gap * inv_radius_;
     const double L = -std::log(xi);
     return {.squeeze = squeeze_scale_ * three_term_squeeze_factor(xi, L),
             .slide = slide_scale_ * L,
             .pump = pump_scale_ * ((3.0 / 40.0) * L + (63.0 / 1000.0) * xi * L),
             .twist = 0.0,
-            .lever = 0.5 * r};
+            .lever = 0.5 * pair.r};
   }
   bool couples_rotation() const override { return true; }
   std::string name() const override { return "full"; }
 
  private:
-  double inv_radius_, squeeze_scale_, slide_scale_, pump_scale_;
+  LubricationCoefficients unequal(const PairGeometry& pair) const {
+    const JeffreyOnishiPair jo(pair.radius_1, pair.radius_2);
+    const double xi = jo.xi(pair.gap);
+    const double L = -std::log(xi);
+    return {.squeeze = six_pi_mu_ * (jo.squeeze_singular(xi) + jo.squeeze_log(L) + jo.squeeze_xi_log(xi, L)),
+            .slide = six_pi_mu_ * (jo.slide_log(L) + jo.slide_xi_log(xi, L)),
+            .pump = pi_mu_ * (jo.pump_log(L) + jo.pump_xi_log(xi, L)),
+            .twist = 0.0,
+            .lever = 0.5 * pair.r,
+            .lever_split = jo.lever_split(pair.r, pair.gap, pair.radius_1, pair.radius_2)};
+  }
+
+  double inv_radius_, squeeze_scale_, slide_scale_, pump_scale_, six_pi_mu_, pi_mu_;
 };
 
 }  // namespace

@@ -1,9 +1,14 @@
 // Sphere `lammps` (physics.md 4): stock LAMMPS `pair lubricate` with flaglog 1. No xi L terms, a
-// quarter of the Jeffrey-Onishi pump log term, contact-point lever l = a.
+// quarter of the Jeffrey-Onishi pump log term, contact-point levers l_i = a_i.
+// Unequal radii (docs/polydispersity-laws.md): the same terms, each with its Jeffrey-Onishi radius
+// dependence (jeffrey_onishi.hpp), as LAMMPS's `pair lubricate/poly` writes the 1/xi squeeze and the
+// slide log; lubricate/poly itself differs from lubricate at equal radii and is not reciprocal at
+// unequal ones, so froth reduces to lubricate instead.
 #include <cmath>
 #include <memory>
 
 #include "engine/case/case.hpp"
+#include "engine/interactions/jeffrey_onishi.hpp"
 #include "engine/interactions/lubrication.hpp"
 
 namespace froth {
@@ -12,14 +17,18 @@ namespace {
 class SphereLammps final : public LubricationModel {
  public:
   SphereLammps(double radius, double viscosity)
-      : radius_(radius),
+      : LubricationModel(radius),
+        radius_(radius),
         inv_radius_(1.0 / radius),
         squeeze_scale_(6.0 * pi * viscosity * radius),
         slide_scale_(pi * viscosity * radius),
-        pump_scale_(8.0 * pi * viscosity * radius * radius * radius) {}
+        pump_scale_(8.0 * pi * viscosity * radius * radius * radius),
+        six_pi_mu_(6.0 * pi * viscosity),
+        pi_mu_(pi * viscosity) {}
 
-  LubricationCoefficients coefficients(double /*r*/, double gap) const override {
-    const double xi = gap * inv_radius_;
+  LubricationCoefficients coefficients(const PairGeometry& pair) const override {
+    if (!at_reference_radius(pair)) return unequal(pair);
+    const double xi = pair.gap * inv_radius_;
     const double L = -std::log(xi);
     return {.squeeze = squeeze_scale_ * (0.25 / xi + (9.0 / 40.0) * L),
             .slide = slide_scale_ * L,
@@ -31,7 +40,19 @@ class SphereLammps final : public LubricationModel {
   std::string name() const override { return "lammps"; }
 
  private:
-  double radius_, inv_radius_, squeeze_scale_, slide_scale_, pump_scale_;
+  LubricationCoefficients unequal(const PairGeometry& pair) const {
+    const JeffreyOnishiPair jo(pair.radius_1, pair.radius_2);
+    const double xi = jo.xi(pair.gap);
+    const double L = -std::log(xi);
+    return {.squeeze = six_pi_mu_ * (jo.squeeze_singular(xi) + jo.squeeze_log(L)),
+            .slide = six_pi_mu_ * jo.slide_log(L),
+            .pump = 0.25 * pi_mu_ * jo.pump_log(L),
+            .twist = 0.0,
+            .lever = 0.5 * (pair.radius_1 + pair.radius_2),
+            .lever_split = 0.5 * (pair.radius_1 - pair.radius_2)};
+  }
+
+  double radius_, inv_radius_, squeeze_scale_, slide_scale_, pump_scale_, six_pi_mu_, pi_mu_;
 };
 
 }  // namespace

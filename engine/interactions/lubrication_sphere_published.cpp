@@ -1,8 +1,10 @@
 // Sphere `published` (physics.md 4 and 9): the paper's modified LAMMPS code. Its slide coefficient
 // carries (r/2)^2 with r in length units (right for the angular form of Eq. 3.1) but is applied per
-// velocity at the contact point l = a: dimensionally inconsistent, kept to reproduce the paper.
+// velocity at the contact point l = a: dimensionally inconsistent, kept to reproduce the paper. It has
+// no two-radius reading (docs/polydispersity-laws.md), so mixed radii are refused.
 #include <cmath>
 #include <memory>
+#include <stdexcept>
 
 #include "engine/case/case.hpp"
 #include "engine/interactions/lubrication.hpp"
@@ -14,16 +16,19 @@ namespace {
 class SpherePublished final : public LubricationModel {
  public:
   SpherePublished(double radius, double viscosity)
-      : radius_(radius),
+      : LubricationModel(radius),
+        radius_(radius),
         inv_radius_(1.0 / radius),
         squeeze_scale_(6.0 * pi * viscosity * radius),
         slide_scale_(pi * viscosity * radius),
         pump_scale_(8.0 * pi * viscosity * radius * radius * radius) {}
 
-  LubricationCoefficients coefficients(double r, double gap) const override {
-    const double xi = gap * inv_radius_;
+  LubricationCoefficients coefficients(const PairGeometry& pair) const override {
+    if (!at_reference_radius(pair))
+      throw std::logic_error("sphere lubrication published evaluated at unequal radii (refused at set-up)");
+    const double xi = pair.gap * inv_radius_;
     const double L = -std::log(xi);
-    const double half_r = 0.5 * r;
+    const double half_r = 0.5 * pair.r;
     return {.squeeze = squeeze_scale_ * three_term_squeeze_factor(xi, L),
             .slide = slide_scale_ * L * half_r * half_r,
             .pump = pump_scale_ * ((3.0 / 160.0) * L + (63.0 / 4000.0) * xi * L),
@@ -32,6 +37,11 @@ class SpherePublished final : public LubricationModel {
   }
   bool couples_rotation() const override { return true; }
   std::string name() const override { return "published"; }
+  std::optional<Refusal> mixed_radii_refusal() const override {
+    return Refusal{"model.lubrication",
+                   "published (the paper's sphere model, slide coefficient pi mu a L (r/2)^2 applied at the "
+                   "contact point) is monodisperse and has no two-radius form; mixed radii take full | lammps"};
+  }
 
  private:
   double radius_, inv_radius_, squeeze_scale_, slide_scale_, pump_scale_;

@@ -1,6 +1,8 @@
-// Sphere contact repulsion, LAMMPS yukawa/colloid: F = A exp(-kappa h), h = r - 2a, for h < range;
-// on overlap (h < 0) the same formula grows as exp(kappa |h|). Energy (A/kappa) exp(-kappa h),
-// unshifted as in LAMMPS's default; force = -d energy / dr inside the range.
+// Sphere contact repulsion, LAMMPS yukawa/colloid: F = A exp(-kappa h), h = r - (a_1 + a_2) the
+// surface gap, for h < range; on overlap (h < 0) the same formula grows as exp(kappa |h|). Energy
+// (A/kappa) exp(-kappa h), unshifted as in LAMMPS's default; force = -d energy / dr inside the range.
+// Unequal radii (docs/polydispersity-laws.md): the same law on the pair's gap, strength, kappa and
+// range unchanged (as yukawa/colloid does with per-particle radii).
 #include <cmath>
 #include <memory>
 
@@ -13,21 +15,23 @@ namespace {
 class ContactRepulsion final : public DirectForceLaw {
  public:
   ContactRepulsion(const RepulsionParams& p, double radius)
-      : strength_(p.strength), kappa_(p.kappa), contact_(2.0 * radius), cutoff_(contact_ + p.range) {}
+      : DirectForceLaw(radius), strength_(p.strength), kappa_(p.kappa), range_(p.range) {}
 
-  double normal_force(double r) const override {
-    if (r >= cutoff_) return 0.0;
-    return strength_ * std::exp(-kappa_ * (r - contact_));
+  double normal_force(double r, double radius_1, double radius_2) const override {
+    const double contact = radius_1 + radius_2;
+    if (r >= contact + range_) return 0.0;
+    return strength_ * std::exp(-kappa_ * (r - contact));
   }
-  double energy(double r) const override {
-    if (r >= cutoff_) return 0.0;
-    return strength_ / kappa_ * std::exp(-kappa_ * (r - contact_));
+  double energy(double r, double radius_1, double radius_2) const override {
+    const double contact = radius_1 + radius_2;
+    if (r >= contact + range_) return 0.0;
+    return strength_ / kappa_ * std::exp(-kappa_ * (r - contact));
   }
-  double cutoff() const override { return cutoff_; }
+  double cutoff(double radius_1, double radius_2) const override { return radius_1 + radius_2 + range_; }
   std::string name() const override { return "repulsion"; }
 
  private:
-  double strength_, kappa_, contact_, cutoff_;
+  double strength_, kappa_, range_;
 };
 
 }  // namespace

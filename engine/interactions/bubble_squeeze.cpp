@@ -1,0 +1,39 @@
+// The unequal-bubble squeeze constant, from the bispherical solution of two shear-free spheres
+// (EXACT's derivation, docs/polydispersity-laws.md; data in
+// tests/reference/data/two_bubble_unequal_squeeze.csv):
+//   C(beta) = 2 gamma_E + ln 2 - 2 u_1 u_2 / (u_1 + u_2),
+//   u_1 = psi(beta / (1 + beta)) + gamma_E,  u_2 = psi(1 / (1 + beta)) + gamma_E.
+#include "engine/interactions/bubble_squeeze.hpp"
+
+#include <cmath>
+
+#include "engine/core/vec.hpp"
+
+namespace froth {
+
+double digamma(double x) {
+  // Up by the recurrence psi(x) = psi(x + 1) - 1/x, then the asymptotic series at y >= 6.
+  double shift = 0;
+  while (x < 6.0) {
+    shift -= 1.0 / x;
+    x += 1.0;
+  }
+  const double inv = 1.0 / x, inv2 = inv * inv;
+  const double series =
+      inv2 * (1.0 / 12.0 - inv2 * (1.0 / 120.0 - inv2 * (1.0 / 252.0 - inv2 * (1.0 / 240.0 - inv2 / 132.0))));
+  return shift + std::log(x) - 0.5 * inv - series;
+}
+
+double bubble_squeeze_constant(double radius_1, double radius_2) {
+  const double s = radius_1 + radius_2;
+  const double u_1 = digamma(radius_2 / s) + euler_gamma;
+  const double u_2 = digamma(radius_1 / s) + euler_gamma;
+  return 2.0 * euler_gamma + std::log(2.0) - 2.0 * u_1 * u_2 / (u_1 + u_2);
+}
+
+double bubble_squeeze_log_and_constant(double radius_1, double radius_2, double gap) {
+  const double reduced_radius = radius_1 * radius_2 / (radius_1 + radius_2);
+  return std::log(reduced_radius / gap) + bubble_squeeze_constant(radius_1, radius_2);
+}
+
+}  // namespace froth

@@ -12,15 +12,18 @@
 namespace froth {
 
 double digamma(double x) {
-  // Up by the recurrence psi(x) = psi(x + 1) - 1/x, then the asymptotic series at y >= 6.
+  // Up by the recurrence psi(x) = psi(x + 1) - 1/x, then the asymptotic series at y >= 10, whose first
+  // omitted term (7/6)/(14 y^14) is below 1e-15 there.
   double shift = 0;
-  while (x < 6.0) {
+  while (x < 10.0) {
     shift -= 1.0 / x;
     x += 1.0;
   }
   const double inv = 1.0 / x, inv2 = inv * inv;
   const double series =
-      inv2 * (1.0 / 12.0 - inv2 * (1.0 / 120.0 - inv2 * (1.0 / 252.0 - inv2 * (1.0 / 240.0 - inv2 / 132.0))));
+      inv2 * (1.0 / 12.0 -
+              inv2 * (1.0 / 120.0 -
+                      inv2 * (1.0 / 252.0 - inv2 * (1.0 / 240.0 - inv2 * (1.0 / 132.0 - inv2 * 691.0 / 32760.0)))));
   return shift + std::log(x) - 0.5 * inv - series;
 }
 

@@ -12,7 +12,7 @@ double bubble_squeeze_constant(double radius_1, double radius_2);
 // R_rel per viscosity, divided by 2 pi a*: ln(a*/h) + C(beta).
 double bubble_squeeze_log_and_constant(double radius_1, double radius_2, double gap);
 
-// The digamma function psi(x) for x > 0 (absolute error below 1e-13).
+// The digamma function psi(x) for x > 0 (error below 1e-14 for x >= 0.01).
 double digamma(double x);
 
 }  // namespace froth

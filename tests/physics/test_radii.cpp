@@ -1,4 +1,4 @@
-// The radius is stored per particle; the monodisperse formulas refuse mixed radii loudly.
+// The radius is stored per particle; mixed radii take the two-radius laws.
 #include "tests/physics/shear_fixtures.hpp"
 
 using namespace froth;
@@ -23,13 +23,14 @@ TEST(Radii, EveryParticleCarriesTheCaseRadius) {
   EXPECT_EQ(d.radii()[1], 0.6);
 }
 
-TEST(Radii, MixedRadiiAreRefused) {
+// Mixed radii are accepted (docs/polydispersity-laws.md; test_mixed_radii.cpp checks the physics);
+// a radius list of the wrong length or a radius <= 0 is not.
+TEST(Radii, MixedRadiiAreAcceptedAndABadListIsRefused) {
   const Case c = pair_case();
-  try {
-    Dynamics d(c, box_of(c), c.particles.positions, {0.6, 0.7});
-    FAIL() << "mixed radii accepted";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("mixed radii"), std::string::npos) << e.what();
-  }
+  Dynamics d(c, box_of(c), c.particles.positions, {0.6, 0.7});
+  EXPECT_EQ(d.radii()[1], 0.7);
+  EXPECT_NO_THROW(d.step());
   EXPECT_THROW(Dynamics(c, box_of(c), c.particles.positions, {0.6}), std::invalid_argument);
+  EXPECT_THROW(Dynamics(c, box_of(c), c.particles.positions, {0.6, 0.0}), std::invalid_argument);
+  EXPECT_THROW(Dynamics(c, box_of(c), c.particles.positions, {0.6, -0.7}), std::invalid_argument);
 }

@@ -336,11 +336,12 @@ class DynamicsImpl final : public Dynamics::Impl {
     if (measure != Measure::nothing) statistics_ = PairStatistics{};
     if (measure == Measure::stress) start_stress(box);
     closest_squared_ = INFINITY;
+    closest_ratio_squared_ = INFINITY;
     for (const PairIndex& p : neighbours_.pairs()) {
       const Vec3 r = box.minimum_image(x[p.j] - x[p.i]);
       const double distance_squared = r.squaredNorm();
       if (distance_squared > range_squared_) {  // in the list's skin: only a candidate for the closest pair
-        if (measure != Measure::nothing) record_closest(p, scaled_distance_squared(p, distance_squared));
+        if (measure != Measure::nothing) record_closest(p, distance_squared);
         continue;
       }
       const double distance = std::sqrt(distance_squared);
@@ -353,7 +354,10 @@ class DynamicsImpl final : public Dynamics::Impl {
     }
     if (!external_.empty())
       for (std::size_t i = 0; i < x.size(); ++i) load.template segment<3>(Dof * i) += external_[i];
-    if (measure != Measure::nothing) check_overlap_rule(box);  // before the solve: the reason names the pair
+    if (measure != Measure::nothing) {
+      finish_statistics();
+      check_overlap_rule(box);  // before the solve: the reason names the pair
+    }
   }
 
   void start_stress(const LeesEdwardsBox& box) {
@@ -395,24 +399,36 @@ class DynamicsImpl final : public Dynamics::Impl {
     return box.periodic() ? box.volume() : 1.0;  // open scenes report no bulk stress
   }
 
-  // The centre distance scaled to a pair of reference radii, r 2a / (a_i + a_j), squared: what the
-  // closest pair and the overlap rule compare (r itself at equal radii).
-  double scaled_distance_squared(const PairIndex& p, double distance_squared) const {
-    if (monodisperse_) return distance_squared;
-    const double scale = 2.0 * radius_ / contact_distance(p);
-    return distance_squared * scale * scale;
-  }
-
-  void record_closest(const PairIndex& p, double scaled_squared) {
-    if (scaled_squared >= closest_squared_) return;
-    closest_squared_ = scaled_squared;
-    statistics_.min_centre_distance = std::sqrt(scaled_squared);
+  // The pair closest by centre distance and, with mixed radii, the one closest to contact by
+  // r / (a_i + a_j) (squared, without a square root for the skin's pairs).
+  void record_closest(const PairIndex& p, double distance_squared) {
+    if (!monodisperse_) {
+      const double contact = contact_distance(p);
+      const double ratio_squared = distance_squared / (contact * contact);
+      if (ratio_squared < closest_ratio_squared_) {
+        closest_ratio_squared_ = ratio_squared;
+        statistics_.min_contact_ratio = std::sqrt(ratio_squared);
+        statistics_.contact_closest_i = p.i;
+        statistics_.contact_closest_j = p.j;
+      }
+    }
+    if (distance_squared >= closest_squared_) return;
+    closest_squared_ = distance_squared;
+    statistics_.min_centre_distance = std::sqrt(distance_squared);
     statistics_.closest_i = p.i;
     statistics_.closest_j = p.j;
   }
 
+  // At equal radii the pair closest to contact is the closest pair.
+  void finish_statistics() {
+    if (!monodisperse_) return;
+    statistics_.min_contact_ratio = statistics_.min_centre_distance / (2 * radius_);
+    statistics_.contact_closest_i = statistics_.closest_i;
+    statistics_.contact_closest_j = statistics_.closest_j;
+  }
+
   void record_statistics(const PairIndex& p, double distance_squared, double distance) {
-    record_closest(p, scaled_distance_squared(p, distance_squared));
+    record_closest(p, distance_squared);
     if (distance < contact_distance(p)) {
       ++statistics_.overlapping_pairs;
       statistics_.deepest_overlap = std::max(statistics_.deepest_overlap, contact_distance(p) - distance);
@@ -600,16 +616,25 @@ class DynamicsImpl final : public Dynamics::Impl {
     for (std::size_t k = 0; k < direct_.size(); ++k) stress_.direct[direct_[k]->name()] = direct_virial_[k] / volume;
   }
 
-  // The limit applies to each pair scaled by (a_i + a_j) / (2a): min_centre_distance is scaled so.
+  // With mixed radii the limit of each pair is max_overlap_distance (a_i + a_j) / (2a).
   void check_overlap_rule(const LeesEdwardsBox& box) const {
     const double limit = case_.run.max_overlap_distance;
-    if (limit <= 0 || statistics_.min_centre_distance >= limit) return;
-    const std::string unit = monodisperse_ ? " d" : " (a_i + a_j)";
-    throw SimulationFailure("centre distance " + format_number(statistics_.min_centre_distance / (2 * radius_), 3) +
-                            unit + " between particles " + std::to_string(statistics_.closest_i) + " and " +
-                            std::to_string(statistics_.closest_j) + " at strain " + format_number(box.strain(), 3) +
-                            " (limit run.max_overlap_distance = " + format_number(limit / (2 * radius_), 3) + unit +
-                            ")");
+    if (limit <= 0) return;
+    if (monodisperse_) {
+      if (statistics_.min_centre_distance >= limit) return;
+      throw SimulationFailure("centre distance " + format_number(statistics_.min_centre_distance / (2 * radius_), 3) +
+                              " d between particles " + std::to_string(statistics_.closest_i) + " and " +
+                              std::to_string(statistics_.closest_j) + " at strain " + format_number(box.strain(), 3) +
+                              " (limit run.max_overlap_distance = " + format_number(limit / (2 * radius_), 3) + " d)");
+    }
+    const double limit_ratio = limit / (2 * radius_);
+    if (statistics_.min_contact_ratio >= limit_ratio) return;
+    const int i = statistics_.contact_closest_i, j = statistics_.contact_closest_j;
+    throw SimulationFailure("centre distance " + format_number(statistics_.min_contact_ratio, 3) +
+                            " (a_i + a_j) between particles " + std::to_string(i) + " and " + std::to_string(j) +
+                            " (radii " + format_number(radii_[i]) + ", " + format_number(radii_[j]) + ") at strain " +
+                            format_number(box.strain(), 3) + " (limit run.max_overlap_distance = " +
+                            format_number(limit_ratio, 3) + " d, scaled by (a_i + a_j) / 2a for each pair)");
   }
 
   // Explicit velocity Verlet with inertia and no solve (physics.md 3, `inertial`).
@@ -629,6 +654,7 @@ class DynamicsImpl final : public Dynamics::Impl {
   std::vector<double> direct_cutoff_;  // per law, read once per pair
   double range_squared_ = 0;           // beyond it no force acts: the pair is only in the list's skin
   double closest_squared_ = INFINITY;  // this evaluation's closest pair, squared
+  double closest_ratio_squared_ = INFINITY;  // its smallest (r / (a_i + a_j))^2, mixed radii
   std::vector<FarFieldCoefficients> far_field_;  // per particle, from its own radius
   NeighbourList neighbours_;
   std::vector<double> masses_;                   // `inertial` with mixed radii, per particle

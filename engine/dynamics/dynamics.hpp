@@ -15,14 +15,16 @@
 
 namespace froth {
 
-// Pair statistics over the current neighbour list (physics.md 7 validity). With mixed radii each
-// pair's centre distance is scaled to a pair of reference radii a, r 2a / (a_i + a_j) (r itself at
-// equal radii): that is what the closest pair and run.max_overlap_distance compare
-// (docs/polydispersity-laws.md).
+// Pair statistics over the current neighbour list (physics.md 7 validity). With mixed radii the pair
+// closest by centre distance need not be the one closest to contact: the failure rule compares each
+// pair's r / (a_i + a_j) with run.max_overlap_distance / (2a) (docs/polydispersity-laws.md).
 struct PairStatistics {
-  double min_centre_distance = INFINITY;  // smallest r 2a / (a_i + a_j)
+  double min_centre_distance = INFINITY;  // smallest r
   int closest_i = -1;
   int closest_j = -1;
+  double min_contact_ratio = INFINITY;    // smallest r / (a_i + a_j) (= min_centre_distance / 2a at equal radii)
+  int contact_closest_i = -1;
+  int contact_closest_j = -1;
   int overlapping_pairs = 0;  // r < a_i + a_j
   double deepest_overlap = 0; // max (a_i + a_j - r) over overlapping pairs, >= 0
   int pairs_at_cap = 0;       // direct-force laws at their cap (elastic deflection)

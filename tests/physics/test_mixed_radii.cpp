@@ -172,35 +172,38 @@ TEST(MixedRadii, FarFieldOfEachParticleFromItsOwnRadiusAtTheTotalPhi) {
   }
 }
 
-// Overlaps are counted against a_i + a_j; the closest pair and the failure rule compare r 2a / (a_i +
-// a_j) (the limit scaled by the pair): a small pair overlapping by 8 % of its contact distance fails a
-// limit of 0.93 d that a large pair at 2.5 % passes, although the large one overlaps as deep.
+// Overlaps are counted against a_i + a_j, and the failure rule scales its limit by (a_i + a_j) / (2a)
+// for each pair: a large pair at 0.90 of its contact distance fails a limit of 0.93 d, a small pair
+// at 0.983 of its own passes although it is the closest by centre distance (an unscaled rule on the
+// closest pair would fail it at 0.88 d already).
 TEST(MixedRadii, OverlapStatisticsAndTheFailureRuleArePerPair) {
   const std::vector<double> radii{0.3, 0.3, 1.0, 1.0};
-  const Positions x{Vec3(1.0, 1.0, 1.0), Vec3(1.0 + 0.55, 1.0, 1.0), Vec3(4.0, 4.0, 4.0), Vec3(4.0 + 1.95, 4.0, 4.0)};
+  const Positions x{Vec3(1.0, 1.0, 1.0), Vec3(1.0 + 0.59, 1.0, 1.0), Vec3(4.0, 4.0, 4.0), Vec3(4.0 + 1.8, 4.0, 4.0)};
   const double a = 0.65;  // the mean radius
-  for (const double limit_d : {0.90, 0.93}) {
+  for (const double limit_d : {0.88, 0.93}) {
     Json j = small_case("bubble", a, x, 9.0);
     j["model"]["elastic"] = nullptr;
     j["run"]["max_overlap_distance"] = limit_d * 2 * a;
     const Case c = load_case(j);
     Dynamics d(c, box_of(c), x, radii);
-    if (limit_d < 0.917) {
+    if (limit_d < 0.9) {
       d.step(true);
       const PairStatistics& s = d.pair_statistics();
       EXPECT_EQ(s.overlapping_pairs, 2);
-      EXPECT_NEAR(s.deepest_overlap, 0.05, 1e-12);
-      EXPECT_NEAR(s.min_centre_distance, 0.55 * 2 * a / 0.6, 1e-12);
+      EXPECT_NEAR(s.deepest_overlap, 0.2, 1e-12);
+      EXPECT_NEAR(s.min_centre_distance, 0.59, 1e-12);
       EXPECT_EQ(s.closest_i, 0);
       EXPECT_EQ(s.closest_j, 1);
+      EXPECT_NEAR(s.min_contact_ratio, 0.9, 1e-12);
+      EXPECT_EQ(s.contact_closest_i, 2);
+      EXPECT_EQ(s.contact_closest_j, 3);
     } else {
       try {
         d.step(true);
-        FAIL() << "the small pair at 0.917 of its contact distance passed a limit of 0.93";
+        FAIL() << "the large pair at 0.90 of its contact distance passed a limit of 0.93";
       } catch (const SimulationFailure& e) {
         const std::string why = e.what();
-        EXPECT_NE(why.find("between particles 0 and 1"), std::string::npos) << why;
-        EXPECT_NE(why.find("0.917 (a_i + a_j)"), std::string::npos) << why;
+        EXPECT_NE(why.find("0.9 (a_i + a_j) between particles 2 and 3"), std::string::npos) << why;
       }
     }
   }

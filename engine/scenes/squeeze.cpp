@@ -1,5 +1,6 @@
 // Scene `squeeze` (physics.md 10, 13): two bodies on the x axis in an open box, pushed together by
-// equal and opposite constant forces. Only the squeeze term acts (head on, nothing slides, pumps or
+// equal and opposite constant forces. Their radii are particles.radii ([a1, a2], body 0 and body 1)
+// or both particles.radius; unequal bodies take the two-radius laws (docs/polydispersity-laws.md). Only the squeeze term acts (head on, nothing slides, pumps or
 // twists); the far field and direct forces are as resolved (defaults: none). The run ends at
 // scene_params.duration, else at contact (bubbles) or below scene_params.end_gap (spheres).
 //
@@ -30,6 +31,16 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+struct BodyRadii {
+  double first, second;
+  bool equal() const { return first == second; }
+  double contact() const { return first + second; }
+};
+
+BodyRadii body_radii(const Case& c) {
+  return {c.particles.radius, c.particles.radius};
+}
+
 // |dh| per step as a fraction of the (floored) gap: Euler's error in t(h) is about half of it.
 constexpr double gap_fraction_per_step = 0.002;
 constexpr std::int64_t max_squeeze_steps = 10'000'000;
@@ -54,7 +65,10 @@ class GapStepper {
 class DynamicsGapStepper final : public GapStepper {
  public:
   DynamicsGapStepper(const Case& c, Positions positions, std::vector<Vec3> forces)
-      : case_(c), forces_(std::move(forces)), dynamics_(c, LeesEdwardsBox::open(), std::move(positions)) {
+      : case_(c),
+        radii_(body_radii(c)),
+        forces_(std::move(forces)),
+        dynamics_(c, LeesEdwardsBox::open(), std::move(positions), {radii_.first, radii_.second}) {
     dynamics_.set_external_forces(forces_);
     saved_ = dynamics_.state();
   }
@@ -63,7 +77,7 @@ class DynamicsGapStepper final : public GapStepper {
     if (dt != case_.run.dt) {
       const DynamicsState state = dynamics_.state();
       case_.run.dt = dt;
-      dynamics_ = Dynamics(case_, LeesEdwardsBox::open(), state.positions);
+      dynamics_ = Dynamics(case_, LeesEdwardsBox::open(), state.positions, {radii_.first, radii_.second});
       dynamics_.restore(state);
       dynamics_.set_external_forces(forces_);
     }
@@ -71,7 +85,7 @@ class DynamicsGapStepper final : public GapStepper {
   }
   double gap() const override {
     const Positions& x = dynamics_.positions();
-    return (x[1] - x[0]).norm() - 2 * case_.particles.radius;
+    return (x[1] - x[0]).norm() - radii_.contact();
   }
   void save() override { saved_ = dynamics_.state(); }
   void restore() override { dynamics_.restore(saved_); }
@@ -84,6 +98,7 @@ class DynamicsGapStepper final : public GapStepper {
 
  private:
   Case case_;
+  BodyRadii radii_;
   std::vector<Vec3> forces_;
   Dynamics dynamics_;
   DynamicsState saved_;
@@ -92,24 +107,25 @@ class DynamicsGapStepper final : public GapStepper {
 // Without a far field the FLD system of an isolated pair is singular (its centre of mass moves
 // freely, and the block-Jacobi preconditioner cannot invert a bubble's rank-one diagonal block), so
 // the engine's solver refuses it. Head on, the problem is one equation: the relative force balance
-// 2 (f - F_direct) = (2 a_sq + R0) (-dh/dt), stepped with Euler like the engine.
+// 2 (f - F_direct) = (2 a_sq + R0) (-dh/dt), stepped with Euler like the engine; with unequal bodies
+// (f - F_direct) = (a_sq + R*) (-dh/dt), R* = R0_1 R0_2 / (R0_1 + R0_2) their drags in series.
 class PairGapStepper final : public GapStepper {
  public:
   PairGapStepper(const Case& c, double initial_gap, double force)
-      : case_(c), force_(force), gap_(initial_gap), saved_gap_(initial_gap),
+      : case_(c), radii_(body_radii(c)), force_(force), gap_(initial_gap), saved_gap_(initial_gap),
         lubrication_(make_lubrication_model(c)), direct_(make_direct_forces(c)),
-        drag_(far_field_coefficients(c.model.far_field, c.particles.radius, c.flow.viscosity, c.particles.phi).drag) {
+        drag_(pair_drag(c, radii_)) {
     note_statistics();
   }
 
   SolveReport step(double dt) override {
-    const double a = case_.particles.radius;
-    const double r = 2 * a + gap_;
-    const double floored = floored_gap(r, a, case_.model.h_min, case_.model.gap_floor);
+    const double r = radii_.contact() + gap_;
+    const double a_1 = radii_.first, a_2 = radii_.second;
+    const double floored = floored_gap(r, a_1, a_2, case_.model.h_min, case_.model.gap_floor);
     double direct = 0;
     for (const auto& law : direct_)
-      if (r < law->cutoff()) direct += law->normal_force(r);
-    const double resistance = 2 * lubrication_->coefficients(r, floored).squeeze + drag_;
+      if (r < law->cutoff(a_1, a_2)) direct += law->normal_force(r, a_1, a_2);
+    const double resistance = 2 * lubrication_->coefficients(PairGeometry{r, floored, a_1, a_2}).squeeze + drag_;
     gap_ -= dt * 2 * (force_ - direct) / resistance;
     note_statistics();
     SolveReport report;
@@ -133,20 +149,32 @@ class PairGapStepper final : public GapStepper {
   }
 
  private:
+  // Twice the drag in series: the one-radius form's R0 at equal bodies.
+  static double pair_drag(const Case& c, const BodyRadii& radii) {
+    const auto drag = [&](double a) {
+      return far_field_coefficients(c.model.far_field, a, c.flow.viscosity, c.particles.phi).drag;
+    };
+    if (radii.equal()) return drag(radii.first);
+    const double r0_1 = drag(radii.first), r0_2 = drag(radii.second);
+    return r0_1 + r0_2 > 0 ? 2 * r0_1 * r0_2 / (r0_1 + r0_2) : 0.0;
+  }
+
   void note_statistics() {
-    const double a = case_.particles.radius;
-    const double r = 2 * a + gap_;
+    const double contact = radii_.contact();
+    const double r = contact + gap_;
     statistics_ = PairStatistics{};
     statistics_.min_centre_distance = r;
-    statistics_.closest_i = 0;
-    statistics_.closest_j = 1;
-    statistics_.overlapping_pairs = r < 2 * a ? 1 : 0;
-    statistics_.deepest_overlap = std::max(0.0, 2 * a - r);
+    statistics_.closest_i = statistics_.contact_closest_i = 0;
+    statistics_.closest_j = statistics_.contact_closest_j = 1;
+    statistics_.min_contact_ratio = r / contact;
+    statistics_.overlapping_pairs = r < contact ? 1 : 0;
+    statistics_.deepest_overlap = std::max(0.0, contact - r);
     for (const auto& law : direct_)
-      if (law->at_cap(r)) statistics_.pairs_at_cap = 1;
+      if (law->at_cap(r, radii_.first, radii_.second)) statistics_.pairs_at_cap = 1;
   }
 
   const Case& case_;
+  BodyRadii radii_;
   double force_, gap_, saved_gap_;
   std::unique_ptr<LubricationModel> lubrication_;
   std::vector<std::unique_ptr<DirectForceLaw>> direct_;
@@ -154,11 +182,28 @@ class PairGapStepper final : public GapStepper {
   PairStatistics statistics_;
 };
 
+// Unequal bodies: no active coefficient may be <= 0 at the initial gap, the largest gap evaluated
+// (physics.md 13; resolve checks the reference radius, the pair's own ratio is checked here).
+void check_pair_at_initial_gap(const Case& c, const BodyRadii& radii, double initial_gap) {
+  if (radii.equal()) return;
+  const auto model = make_lubrication_model(c);
+  if (const auto refusal = model->mixed_radii_refusal()) throw CaseError(refusal->path, refusal->reason);
+  const double r = radii.contact() + initial_gap;
+  const double gap = floored_gap(r, radii.first, radii.second, c.model.h_min, c.model.gap_floor);
+  if (model->coefficients(PairGeometry{r, gap, radii.first, radii.second}).squeeze > 0) return;
+  throw CaseError("scene_params.initial_gap", "must be below the gap at which the " + model->name() +
+                                                  " squeeze coefficient of bodies of radii " +
+                                                  std::to_string(radii.first) + " and " + std::to_string(radii.second) +
+                                                  " turns <= 0 (got " + std::to_string(initial_gap) + ")");
+}
+
+// Body 0 at -(a_1 + h0/2), body 1 at +(a_2 + h0/2): surface gap h0.
 std::unique_ptr<GapStepper> make_gap_stepper(const Case& c, double initial_gap, double force) {
+  const BodyRadii radii = body_radii(c);
+  check_pair_at_initial_gap(c, radii, initial_gap);
   if (c.model.far_field == "none") return std::make_unique<PairGapStepper>(c, initial_gap, force);
-  const double half_span = c.particles.radius + 0.5 * initial_gap;
-  return std::make_unique<DynamicsGapStepper>(c, Positions{Vec3(-half_span, 0, 0), Vec3(half_span, 0, 0)},
-                                              std::vector<Vec3>{Vec3(force, 0, 0), Vec3(-force, 0, 0)});
+  const Positions x{Vec3(-(radii.first + 0.5 * initial_gap), 0, 0), Vec3(radii.second + 0.5 * initial_gap, 0, 0)};
+  return std::make_unique<DynamicsGapStepper>(c, x, std::vector<Vec3>{Vec3(force, 0, 0), Vec3(-force, 0, 0)});
 }
 
 // Every step's (t, h), thinned by halves so memory stays bounded on long runs.

@@ -10,6 +10,7 @@
 
 #include <unistd.h>
 
+#include "engine/case/configuration_file.hpp"
 #include "engine/config/configuration.hpp"
 #include "engine/geometry/box.hpp"
 #include "engine/observables/structure.hpp"
@@ -179,6 +180,29 @@ TEST(BuildConfiguration, DenseStartsAreLiquidLike) {
   double mean = 0;
   for (double q : q6) mean += q / q6.size();
   EXPECT_NEAR(replicated.mean_q6, mean, 1e-12);
+}
+
+// FNV-1a of the positions' bytes (x, y, z of each particle in order, IEEE doubles as stored).
+std::string positions_checksum(const Positions& positions) {
+  std::string bytes;
+  for (const auto& x : positions)
+    for (int d = 0; d < 3; ++d) bytes.append(reinterpret_cast<const char*>(&x[d]), sizeof(double));
+  return case_file::hex16(case_file::fnv1a64(bytes));
+}
+
+// The monodisperse builder must give the positions it gave before polydispersity (issue 17): cached
+// configurations and the campaigns' initial states stay what they were. Frozen from the build at
+// commit 47d5b02.
+TEST(BuildConfiguration, MonodisperseIsBitForBitAsBeforePolydispersity) {
+  EXPECT_EQ(positions_checksum(build_configuration(by_count(0.5, 300, 11)).positions), "dc0b22675b78e058");
+  ConfigurationRequest replicated;
+  replicated.radius = 0.5;
+  replicated.phi = 0.3;
+  replicated.box = 5;
+  replicated.replicate = 2;
+  replicated.seed = 4;
+  replicated.max_sweeps = 20;
+  EXPECT_EQ(positions_checksum(build_configuration(replicated).positions), "397b37b15872885b");
 }
 
 TEST(ConfigurationFile, RoundTripsAndIsReproducibleByteForByte) {

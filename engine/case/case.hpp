@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/config/size_distribution.hpp"
 #include "engine/core/vec.hpp"
 
 namespace froth {
@@ -50,7 +51,15 @@ struct RepulsionParams {
 
 struct ParticlesSpec {
   ParticleKind kind = ParticleKind::bubble;
+  // The reference radius a: the number mean of the sizes (issue 17). Every length default that is a
+  // multiple of a was resolved with it.
   double radius = 0.5;
+  // What `particles.radius` resolved to: monodisperse (= radius) or a distribution the configuration
+  // builder draws from.
+  SizeDistribution size_distribution;
+  // Explicit radii, one per inline position or per squeeze body; empty: every particle has `radius`
+  // (or, with `from`, the file's radii).
+  std::vector<double> radii;
   double phi = 0;
   std::optional<int> count;
   // Base box edge (cubic) and copies per side for the paper's construction, or the box of inline

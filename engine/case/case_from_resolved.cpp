@@ -2,6 +2,7 @@
 #include <limits>
 
 #include "engine/case/case.hpp"
+#include "engine/case/particle_sizes.hpp"
 
 namespace froth {
 namespace {
@@ -34,7 +35,9 @@ void read_optional(const Json& j, const char* key, std::optional<T>& out) {
 ParticlesSpec read_particles(const Json& j) {
   ParticlesSpec p;
   p.kind = j.at("kind") == "sphere" ? ParticleKind::sphere : ParticleKind::bubble;
-  p.radius = j.at("radius");
+  p.radius = reference_radius(j.at("radius"));
+  p.size_distribution = size_distribution_from_resolved(j.at("radius"));
+  read_if_present(j, "radii", p.radii);
   p.phi = j.at("phi");
   read_optional(j, "count", p.count);
   read_optional(j, "box", p.box);

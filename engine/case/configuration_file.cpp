@@ -2,6 +2,8 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <limits>
@@ -19,7 +21,25 @@ constexpr std::string_view hdf5_signature("\x89HDF\r\n\x1a\n", 8);
   throw std::runtime_error("configuration file " + path + ": " + why);
 }
 
-ConfigurationSummary summarize_json(const std::string& bytes, const std::string& path) {
+// Per-particle radii as read: each positive and finite, one per particle. Equal radii are the file's
+// radius (where it records none, or the same one), and leave `radii` empty.
+void adopt_radii(ConfigurationContent& c, std::vector<double> radii, const std::string& path) {
+  if (radii.size() != static_cast<std::size_t>(c.count))
+    bad_file(path, "holds " + std::to_string(radii.size()) + " radii for " + std::to_string(c.count) + " particles");
+  for (const double r : radii)
+    if (!(r > 0) || !std::isfinite(r)) bad_file(path, "a radius is not positive and finite");
+  if (radii.empty()) return;
+  const bool equal = std::all_of(radii.begin(), radii.end(), [&](double r) { return r == radii.front(); });
+  if (!equal) {
+    c.radii = std::move(radii);
+    return;
+  }
+  if (c.radius && *c.radius != radii.front())
+    bad_file(path, "its radii all equal " + std::to_string(radii.front()) + ", not its radius " + std::to_string(*c.radius));
+  c.radius = radii.front();
+}
+
+ConfigurationContent read_json(const std::string& bytes, const std::string& path) {
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(bytes);
@@ -28,16 +48,22 @@ ConfigurationSummary summarize_json(const std::string& bytes, const std::string&
   }
   if (!doc.is_object() || !doc.contains("box_lengths") || !doc.contains("positions") || !doc["positions"].is_array())
     bad_file(path, "a JSON configuration needs box_lengths and positions");
-  ConfigurationSummary c;
+  ConfigurationContent c;
+  std::vector<double> radii;
   try {
     c.box_lengths = doc.at("box_lengths").get<std::vector<double>>();
-    for (const auto& p : doc.at("positions"))
-      if (p.get<std::vector<double>>().size() != 3) bad_file(path, "each position needs 3 numbers");
+    for (const auto& p : doc.at("positions")) {
+      const auto xyz = p.get<std::vector<double>>();
+      if (xyz.size() != 3) bad_file(path, "each position needs 3 numbers");
+      c.positions.push_back({xyz[0], xyz[1], xyz[2]});
+    }
     c.count = static_cast<int>(doc.at("positions").size());
     if (doc.contains("radius")) c.radius = doc.at("radius").get<double>();
+    if (doc.contains("radii")) radii = doc.at("radii").get<std::vector<double>>();
   } catch (const nlohmann::json::exception& e) {
     bad_file(path, e.what());
   }
+  if (doc.contains("radii")) adopt_radii(c, std::move(radii), path);
   return c;
 }
 // RAII for HDF5 identifiers.
@@ -156,17 +182,25 @@ int particle_count(hsize_t n, const std::string& path) {
   return static_cast<int>(n);
 }
 
-ConfigurationSummary summarize_froth_hdf5(hid_t file, const std::string& path) {
+std::vector<std::array<double, 3>> as_positions(const std::vector<double>& flat) {
+  std::vector<std::array<double, 3>> positions(flat.size() / 3);
+  for (std::size_t i = 0; i < positions.size(); ++i) positions[i] = {flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]};
+  return positions;
+}
+
+ConfigurationContent read_froth_hdf5(hid_t file, const std::string& path) {
   const auto dims = dataset_dims(file, "positions", path);
   if (dims.size() != 2 || dims[1] != 3) bad_file(path, "positions must be N x 3");
-  ConfigurationSummary c;
+  ConfigurationContent c;
   c.count = particle_count(dims[0], path);
+  c.positions = as_positions(read_last_frame(file, "positions", 2, path));
   c.box_lengths = read_attribute(file, "box_lengths", 3, path);
   c.radius = read_attribute(file, "radius", 1, path)[0];
+  if (link_exists(file, "radii")) adopt_radii(c, read_last_frame(file, "radii", 1, path), path);
   return c;
 }
 
-ConfigurationSummary summarize_h5md(hid_t file, const std::string& path) {
+ConfigurationContent read_h5md(hid_t file, const std::string& path) {
   std::string group = "all";
   if (!link_exists(file, "/particles/all")) {
     group.clear();
@@ -177,21 +211,25 @@ ConfigurationSummary summarize_h5md(hid_t file, const std::string& path) {
   const std::string root = "/particles/" + group;
   if (!link_exists(file, root + "/position") || !link_exists(file, root + "/box/edges"))
     bad_file(path, root + " needs position and box/edges");
-  const auto dims = frame_dims(file, element_dataset(file, root + "/position"), 2, path);
+  const std::string position = element_dataset(file, root + "/position");
+  const auto dims = frame_dims(file, position, 2, path);
   if (dims[1] != 3) bad_file(path, "positions need 3 components");
-  ConfigurationSummary c;
+  ConfigurationContent c;
   c.count = particle_count(dims[0], path);
+  c.positions = as_positions(read_last_frame(file, position, 2, path));
   c.box_lengths = read_last_frame(file, element_dataset(file, root + "/box/edges"), 1, path);
   if (c.box_lengths.size() != 3) bad_file(path, "box/edges needs 3 numbers");
+  if (link_exists(file, root + "/radius"))
+    adopt_radii(c, read_last_frame(file, element_dataset(file, root + "/radius"), 1, path), path);
   return c;
 }
 
-ConfigurationSummary summarize_hdf5(const std::string& path) {
+ConfigurationContent read_hdf5(const std::string& path) {
   const QuietHdf5Errors quiet;
   const H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!file.valid()) bad_file(path, "cannot open as HDF5");
-  if (H5Aexists(file.get(), "format") > 0) return summarize_froth_hdf5(file.get(), path);
-  if (link_exists(file.get(), "/particles")) return summarize_h5md(file.get(), path);
+  if (H5Aexists(file.get(), "format") > 0) return read_froth_hdf5(file.get(), path);
+  if (link_exists(file.get(), "/particles")) return read_h5md(file.get(), path);
   bad_file(path, "HDF5 but neither a froth configuration (attribute format) nor H5MD (/particles)");
 }
 
@@ -221,12 +259,22 @@ std::string read_bytes(const std::string& path) {
   return bytes.str();
 }
 
-ConfigurationSummary summarize_configuration(const std::string& path, const std::string& bytes) {
-  ConfigurationSummary c = bytes.compare(0, hdf5_signature.size(), hdf5_signature) == 0
-                               ? summarize_hdf5(path)
-                               : summarize_json(bytes, path);
+ConfigurationContent read_configuration(const std::string& path, const std::string& bytes) {
+  ConfigurationContent c = bytes.compare(0, hdf5_signature.size(), hdf5_signature) == 0 ? read_hdf5(path)
+                                                                                        : read_json(bytes, path);
   if (c.box_lengths.size() != 3) bad_file(path, "box_lengths needs 3 numbers");
   return c;
+}
+
+ConfigurationSummary summarize_configuration(const std::string& path, const std::string& bytes) {
+  return read_configuration(path, bytes);
+}
+
+bool is_froth_configuration(const std::string& path, const std::string& bytes) {
+  if (bytes.compare(0, hdf5_signature.size(), hdf5_signature) != 0) return false;
+  const QuietHdf5Errors quiet;
+  const H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  return file.valid() && H5Aexists(file.get(), "format") > 0;
 }
 
 }  // namespace froth::case_file

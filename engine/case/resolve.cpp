@@ -2,11 +2,15 @@
 // (physics.md 9, 13; docs/case-reference.md lists every key).
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <variant>
 
 #include "engine/case/case.hpp"
 #include "engine/case/configuration_file.hpp"
+#include "engine/case/particle_sizes.hpp"
 #include "engine/case/presets.hpp"
 #include "engine/case/schema_reader.hpp"
+#include "engine/config/configuration.hpp"
 #include "engine/core/vec.hpp"
 #include "engine/interactions/lubrication.hpp"
 
@@ -19,10 +23,23 @@ using schema::Section;
 constexpr std::int64_t int_max = std::numeric_limits<int>::max();
 constexpr double max_random_phi = 0.64;  // random close packing
 
+// A configuration file named by particles.from, read once (its radius is needed before the presets).
+struct FileConfiguration {
+  std::string path;
+  std::string hash;
+  case_file::ConfigurationSummary summary;
+};
+
 struct Context {
   std::string scene;
   ParticleKind kind = ParticleKind::bubble;
+  std::uint64_t seed = 1;
+  // The reference radius a (number mean of the sizes): every length default is a multiple of it.
   double radius = 0.5;
+  Json radius_value = 0.5;     // resolved particles.radius: a number or a distribution object
+  std::vector<double> radii;   // resolved particles.radii: explicit and unequal, else empty
+  std::size_t radii_given = 0; // how many particles.radii held (equal ones resolve away)
+  std::optional<FileConfiguration> file;
   std::string preset;
   Json defaults;   // preset_defaults merged with scene_defaults
   Json templates;  // direct_force_templates
@@ -74,40 +91,52 @@ double volume_fraction(int count, double radius, const std::vector<double>& box_
   return count * sphere_volume(radius) / (box_lengths[0] * box_lengths[1] * box_lengths[2]);
 }
 
-void resolve_from_file(const Section& p, const Context& c, Json& out) {
+// phi = sum (4/3) pi a_i^3 / V with every particle's radius; the monodisperse form where they are equal.
+double volume_fraction(int count, const Context& c, const std::vector<double>& radii,
+                       const std::vector<double>& box_lengths) {
+  if (equal_radii(radii)) return volume_fraction(count, c.radius, box_lengths);
+  return total_sphere_volume(radii) / (box_lengths[0] * box_lengths[1] * box_lengths[2]);
+}
+
+// Reads the file of particles.from once, before anything else about the particles: its radius is the
+// case's default radius.
+FileConfiguration read_from_file(const Section& p) {
   const std::string why = "cannot be combined with particles.from (the file gives the positions and box)";
   for (const char* key : {"positions", "box", "replicate"}) p.forbid(key, why);
+  p.forbid("radii", "cannot be combined with particles.from (the file gives the radii, as its dataset radii)");
   const Json& from = p.user("from");
   if (!from.is_string() || from.get_ref<const std::string&>().empty())
     fail(p.path("from"), "must be a file path", from);
-  const auto& path = from.get_ref<const std::string&>();
-  case_file::ConfigurationSummary summary;
-  std::string hash;
+  FileConfiguration file;
+  file.path = from.get_ref<const std::string&>();
   try {
-    const std::string bytes = case_file::read_bytes(path);
-    hash = case_file::hex16(case_file::fnv1a64(bytes));
-    summary = case_file::summarize_configuration(path, bytes);
+    const std::string bytes = case_file::read_bytes(file.path);
+    file.hash = case_file::hex16(case_file::fnv1a64(bytes));
+    file.summary = case_file::summarize_configuration(file.path, bytes);
   } catch (const std::runtime_error& e) {
     fail(p.path("from"), e.what());
   }
-  if (summary.count < 1) fail(p.path("from"), "the configuration holds no particle");
+  if (file.summary.count < 1) fail(p.path("from"), "the configuration holds no particle");
+  return file;
+}
+
+void resolve_from_file(const Section& p, const Context& c, Json& out) {
+  const FileConfiguration& file = *c.file;
+  const case_file::ConfigurationSummary& summary = file.summary;
   std::vector<double> lengths;
   try {
     lengths = read_box_lengths(Json(summary.box_lengths), "box_lengths");
   } catch (const CaseError& e) {
     fail(p.path("from"), std::string("the configuration's ") + e.what());
   }
-  if (summary.radius && !nearly_equal(*summary.radius, c.radius))
-    fail(p.path("radius"), "must equal the configuration's radius " + schema::format_number(*summary.radius),
-         Json(c.radius));
-  if (p.has("from_hash") && p.user("from_hash") != hash)
-    fail(p.path("from_hash"), "does not match the content of " + path + " (" + hash + "): the file changed",
+  if (p.has("from_hash") && p.user("from_hash") != file.hash)
+    fail(p.path("from_hash"), "does not match the content of " + file.path + " (" + file.hash + "): the file changed",
          p.user("from_hash"));
-  out["from"] = path;
-  out["from_hash"] = hash;
+  out["from"] = file.path;
+  out["from_hash"] = file.hash;
   out["count"] = summary.count;
   out["box_lengths"] = lengths;
-  out["phi"] = volume_fraction(summary.count, c.radius, lengths);
+  out["phi"] = volume_fraction(summary.count, c, summary.radii, lengths);
   check_derived(p, "count", out["count"], "the configuration file");
   check_derived(p, "phi", out["phi"], "the configuration file");
   check_derived(p, "box_lengths", out["box_lengths"], "the configuration file");
@@ -139,12 +168,40 @@ void resolve_inline_positions(const Section& p, const Context& c, Json& out) {
     fail(p.path("box"), "required with particles.positions (a number or [Lx, Ly, Lz])");
   }
   const int count = static_cast<int>(normalised.size());
+  if (c.radii_given > 0 && c.radii_given != normalised.size())
+    fail(p.path("radii"), "must hold one radius per position (" + std::to_string(count) + ")", p.user("radii"));
   out["positions"] = normalised;
   out["count"] = count;
   out["box_lengths"] = lengths;
-  out["phi"] = volume_fraction(count, c.radius, lengths);
+  out["phi"] = volume_fraction(count, c, c.radii, lengths);
   check_derived(p, "count", out["count"], "particles.positions");
   check_derived(p, "phi", out["phi"], "particles.positions and the box");
+}
+
+// What the configuration builder is asked for a size distribution (it counts the base box in
+// diameters 2a): either `count`, or a base box of edge `box` (length units) holding about phi box^3 / <v>.
+ConfigurationRequest configuration_request(const Context& c, double phi, std::variant<int, double> count_or_box) {
+  ConfigurationRequest request;
+  request.radius = c.radius;
+  request.sizes = size_distribution_from_resolved(c.radius_value);
+  request.phi = phi;
+  request.seed = c.seed;
+  if (std::holds_alternative<int>(count_or_box))
+    request.count = std::get<int>(count_or_box);
+  else
+    request.box = std::get<double>(count_or_box) / (2 * c.radius);
+  return request;
+}
+
+// The builder's plan for a size distribution (the resolved count and box are what it will build); a
+// request it refuses is invalid input.
+template <class Plan>
+auto planned(Plan&& plan) {
+  try {
+    return plan();
+  } catch (const std::invalid_argument& e) {
+    fail("particles", e.what());
+  }
 }
 
 double read_phi(const Section& p, const std::string& needed_by) {
@@ -161,7 +218,9 @@ void resolve_replicated_box(const Section& p, const Context& c, Json& out) {
   const double box = schema::positive(box_value, p.path("box"));
   const int replicate = static_cast<int>(schema::integer(p.value_or("replicate", Json(1)), p.path("replicate"), 1, 1000));
   const double phi = read_phi(p, "particles.box");
-  const double per_box = std::round(phi * box * box * box / sphere_volume(c.radius));
+  const double per_box = c.radius_value.is_number()
+                             ? std::round(phi * box * box * box / sphere_volume(c.radius))
+                             : planned([&] { return configuration_layout(configuration_request(c, phi, box)).base_count; });
   if (per_box < 1) fail(p.path("phi"), "gives no particle in the base box (phi box^3 / v < 0.5)", p.user("phi"));
   const double count = per_box * replicate * replicate * replicate;
   if (count > static_cast<double>(int_max)) fail(p.path("replicate"), "gives too many particles", p.user("replicate"));
@@ -179,7 +238,9 @@ void resolve_count_and_phi(const Section& p, const Context& c, Json& out) {
   p.forbid("from_hash", "only with particles.from");
   const int count = static_cast<int>(schema::integer(p.user("count"), p.path("count"), 1, int_max));
   const double phi = read_phi(p, "particles.count");
-  const double edge = std::cbrt(count * sphere_volume(c.radius) / phi);
+  // A size distribution's box holds the volume of the radii drawn for this seed: phi is exact.
+  const double edge = c.radius_value.is_number() ? std::cbrt(count * sphere_volume(c.radius) / phi)
+                                                 : planned([&] { return configuration_box_edge(configuration_request(c, phi, count)); });
   out["phi"] = phi;
   out["count"] = count;
   out["box_lengths"] = std::vector<double>(3, edge);
@@ -200,6 +261,8 @@ void resolve_scene_particles(const Section& p, const Context& c, Json& out) {
   const std::string why = "not used by scene " + c.scene + " (it places its own bodies)";
   for (const char* key : {"box", "replicate", "from", "from_hash", "positions"}) p.forbid(key, why);
   if (c.scene == "squeeze") {
+    if (c.radii_given > 0 && c.radii_given != static_cast<std::size_t>(squeeze_body_count))
+      fail(p.path("radii"), "must hold the radii of the two bodies, [a1, a2]", p.user("radii"));
     out["count"] = squeeze_body_count;
     out["phi"] = 0.0;  // no box: the far field sees a dilute pair (physics.md 13)
     out["box_lengths"] = Json::array();
@@ -215,12 +278,67 @@ void resolve_scene_particles(const Section& p, const Context& c, Json& out) {
 }
 
 Json resolve_particles(const Section& p, const Context& c) {
-  Json out = {{"kind", c.kind_name()}, {"radius", c.radius}};
+  Json out = {{"kind", c.kind_name()}, {"radius", c.radius_value}};
+  if (!c.radii.empty()) out["radii"] = c.radii;
   if (c.scene == "shear")
     resolve_shear_particles(p, c, out);
   else
     resolve_scene_particles(p, c, out);
   return out;
+}
+
+// ---- particle sizes (issue 17): resolved first, the defaults are multiples of the reference radius
+
+// particles.radii: explicit radii, one per inline position or per squeeze body. The reference radius
+// is their mean; particles.radius, if given, must be that mean. Equal radii are the monodisperse case.
+void resolve_explicit_radii(const Section& p, Context& c) {
+  const std::string path = p.path("radii");
+  if (c.scene == "push") p.forbid("radii", "not used by scene push (it places four equal bubbles)");
+  if (c.scene == "shear" && !p.has("positions"))
+    p.forbid("radii",
+             "only with particles.positions (particles.from reads the file's radii; a built configuration draws "
+             "them from a size distribution in particles.radius)");
+  const Json& value = p.user("radii");
+  if (!value.is_array() || value.empty()) fail(path, "must be a non-empty array of radii (each > 0)", value);
+  std::vector<double> radii;
+  for (std::size_t i = 0; i < value.size(); ++i)
+    radii.push_back(schema::positive(value[i], path + "[" + std::to_string(i) + "]"));
+  c.radii_given = radii.size();
+  double sum = 0;
+  for (double r : radii) sum += r;
+  const bool equal = equal_radii(radii);
+  c.radius = equal ? radii.front() : tidy_default(sum / static_cast<double>(radii.size()));
+  c.radius_value = c.radius;
+  if (!equal) c.radii = std::move(radii);
+  check_derived(p, "radius", c.radius_value, "the mean of particles.radii");
+}
+
+// With particles.from the file gives the radii: particles.radius defaults to the radius the file
+// records (its reference radius; else the mean of its radii) and, if given, must equal it.
+void resolve_file_radius(const Section& p, Context& c) {
+  const case_file::ConfigurationSummary& s = c.file->summary;
+  std::optional<double> file_radius = s.radius;
+  if (!file_radius && !s.radii.empty()) file_radius = reference_radius(Json(radius_statistics(s.radii).mean));
+  if (p.has("radius") && !p.user("radius").is_number())
+    fail(p.path("radius"), "must be a number with particles.from (the file gives the radii)", p.user("radius"));
+  c.radius = schema::positive(p.value_or("radius", Json(file_radius.value_or(0.5))), p.path("radius"));
+  c.radius_value = c.radius;
+  if (file_radius && !nearly_equal(*file_radius, c.radius))
+    fail(p.path("radius"), "must equal the configuration's radius " + schema::format_number(*file_radius),
+         Json(c.radius));
+}
+
+void resolve_sizes(const Section& p, Context& c) {
+  if (c.scene == "shear" && p.has("from")) c.file = read_from_file(p);
+  if (p.has("radii")) return resolve_explicit_radii(p, c);
+  if (c.file) return resolve_file_radius(p, c);
+  c.radius_value = resolve_radius(p.value_or("radius", Json(0.5)), "particles.radius");
+  if (!c.radius_value.is_number() && c.scene != "shear")
+    fail("particles.radius",
+         "a size distribution needs scene shear (scene " + c.scene + " places its own bodies" +
+             (c.scene == "squeeze" ? "; give their radii as particles.radii)" : ")"),
+         p.user("radius"));
+  c.radius = reference_radius(c.radius_value);
 }
 
 // ---- model ------------------------------------------------------------------------------------
@@ -494,13 +612,13 @@ Json resolve_case(const Json& user_case) {
   Context c;
   c.scene = schema::choice(top.user("scene"), "scene", {"shear", "squeeze", "push"});
   const Section particles(&top.user("particles"), "particles",
-                          {"kind", "radius", "phi", "count", "box", "replicate", "from", "from_hash", "positions",
-                           "box_lengths"});
+                          {"kind", "radius", "radii", "phi", "count", "box", "replicate", "from", "from_hash",
+                           "positions", "box_lengths"});
   if (!particles.has("kind")) fail("particles.kind", "required (one of bubble, sphere)");
   c.kind = schema::choice(particles.user("kind"), "particles.kind", {"bubble", "sphere"}) == "bubble"
                ? ParticleKind::bubble
                : ParticleKind::sphere;
-  c.radius = schema::positive(particles.value_or("radius", Json(0.5)), "particles.radius");
+  resolve_sizes(particles, c);
   const Section model(section_value(top, "model"), "model",
                       {"preset", "lubrication", "bubble_squeeze", "lever_arm", "sphere_slide", "sphere_pump", "far_field",
                        "h_min", "h_cut", "gap_floor", "lj", "elastic", "repulsion"});
@@ -513,6 +631,7 @@ Json resolve_case(const Json& user_case) {
   resolved["scene"] = c.scene;
   resolved["seed"] = schema::integer(top.value_or("seed", c.defaults["seed"]), "seed", 0,
                                      std::numeric_limits<std::int64_t>::max());
+  c.seed = resolved["seed"].get<std::uint64_t>();  // a size distribution's radii are drawn with it
   resolved["particles"] = resolve_particles(particles, c);
   resolved["flow"] = resolve_flow(Section(section_value(top, "flow"), "flow", {"shear_rate", "viscosity"}), c);
   resolved["run"] = resolve_run(Section(section_value(top, "run"), "run",

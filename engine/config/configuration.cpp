@@ -5,7 +5,6 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <random>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -13,6 +12,7 @@
 #include <vector>
 
 #include "engine/config/cell_grid.hpp"
+#include "engine/config/uniform_random.hpp"
 #include "engine/geometry/box.hpp"
 #include "engine/observables/structure.hpp"
 
@@ -34,28 +34,19 @@ std::string shortest(double value) {
   return std::string(buffer, result.ptr);
 }
 
-// Uniform deviates whose values are fixed by the standard: mt19937_64's output is specified, and the
-// 53 top bits make a double in [0, 1) exactly (std::uniform_real_distribution is not portable).
-class Random {
- public:
-  explicit Random(std::uint64_t seed) : engine_(seed) {}
-  double u01() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
-  double symmetric() { return 2 * u01() - 1; }
+using Random = detail::UniformRandom;
 
- private:
-  std::mt19937_64 engine_;
-};
+[[noreturn]] void fail(const std::string& message) { throw std::invalid_argument("configuration: " + message); }
 
-void validate(const ConfigurationRequest& r) {
-  const auto fail = [](const std::string& message) {
-    throw std::invalid_argument("configuration: " + message);
-  };
+// Everything but the phi ceiling (configuration_layout serves case resolution, which has its own).
+void validate_shape(const ConfigurationRequest& r) {
   if (!(r.radius > 0) || !std::isfinite(r.radius))
     fail("radius must be positive and finite, got " + shortest(r.radius));
+  r.sizes.validate();
+  if (!r.sizes.monodisperse() && !(std::abs(r.sizes.number_mean_radius() - r.radius) <= 1e-12 * r.radius))
+    fail("radius " + shortest(r.radius) + " is not the number mean " + shortest(r.sizes.number_mean_radius()) +
+         " of the size distribution");
   if (!(r.phi > 0) || !std::isfinite(r.phi)) fail("phi must be positive, got " + shortest(r.phi));
-  if (r.phi > max_random_phi)
-    fail("phi = " + shortest(r.phi) + " is above " + shortest(max_random_phi) +
-         ", the limit for random configurations (random close packing is about 0.64)");
   const bool by_count = r.count > 0, by_box = r.box > 0;
   if (by_count == by_box) fail("give exactly one of count > 0 or box > 0");
   if (r.count < 0) fail("count must be positive, got " + std::to_string(r.count));
@@ -65,6 +56,49 @@ void validate(const ConfigurationRequest& r) {
   if (r.max_sweeps < 0) fail("max_sweeps must be >= 0");
   if (!(r.target_displacement_diameters >= 0)) fail("target displacement must be >= 0");
   if (r.max_minimiser_iterations < 1) fail("max_minimiser_iterations must be >= 1");
+}
+
+void validate(const ConfigurationRequest& r) {
+  validate_shape(r);
+  if (r.phi > max_random_phi)
+    fail("phi = " + shortest(r.phi) + " is above " + shortest(max_random_phi) +
+         ", the limit for random configurations (random close packing is about 0.64)");
+}
+
+// Contact distances a_i + a_j in reduced units: 1 (= d) for every pair when monodisperse (no radii).
+class Contacts {
+ public:
+  explicit Contacts(const std::vector<double>& reduced_radii) : radii_(reduced_radii) {
+    if (!radii_.empty()) largest_ = 2 * *std::max_element(radii_.begin(), radii_.end());
+  }
+  double operator()(int i, int j) const { return radii_.empty() ? 1.0 : radii_[i] + radii_[j]; }
+  double largest() const { return largest_; }  // of any pair
+
+ private:
+  const std::vector<double>& radii_;
+  double largest_ = 1.0;
+};
+
+// The base box: its count, edge (in d) and radii, drawn first from `random` (nothing is drawn when
+// monodisperse, so the positions that follow are those of the monodisperse builder).
+ConfigurationLayout plan(const ConfigurationRequest& request, Random& random) {
+  ConfigurationLayout layout;
+  const bool monodisperse = request.sizes.monodisperse();
+  if (request.count > 0) {
+    layout.base_count = request.count;
+    if (!monodisperse) layout.reduced_radii = sample_reduced_radii(request.sizes, request.radius, request.count, random);
+    const double volume =
+        monodisperse ? request.count * reduced_sphere_volume : total_sphere_volume(layout.reduced_radii);
+    layout.base_edge = std::cbrt(volume / request.phi);
+    return layout;
+  }
+  layout.base_edge = request.box;
+  const double exact = request.phi * std::pow(layout.base_edge, 3) / reduced_sphere_volume;
+  const double per_sphere = monodisperse ? 1.0 : request.sizes.mean_volume_ratio();
+  if (exact / per_sphere > std::numeric_limits<int>::max() / 2.0) fail("box too large");
+  layout.base_count = static_cast<int>(std::lround(monodisperse ? exact : exact / per_sphere));
+  if (!monodisperse) layout.reduced_radii = sample_reduced_radii(request.sizes, request.radius, layout.base_count, random);
+  return layout;
 }
 
 LeesEdwardsBox cubic_box(double edge) { return LeesEdwardsBox(Vec3::Constant(edge), 0.0); }
@@ -78,7 +112,7 @@ Positions random_placement(int count, double edge, Random& random) {
 
 // Orders particles by cell (x fastest), so that neighbours sit close in memory: the force loops are
 // bound by memory access, and random placement leaves a random order (5x slower at N = 30k).
-void sort_spatially(Positions& x, double edge) {
+void sort_spatially(Positions& x, std::vector<double>& radii, double edge) {
   const int cells = std::max(1, static_cast<int>(edge));
   const auto cell_of = [&](const Vec3& p) {
     long long index = 0;
@@ -92,26 +126,33 @@ void sort_spatially(Positions& x, double edge) {
   Positions sorted(x.size());
   for (std::size_t i = 0; i < x.size(); ++i) sorted[i] = x[order[i].second];
   x = std::move(sorted);
+  if (radii.empty()) return;
+  std::vector<double> sorted_radii(radii.size());
+  for (std::size_t i = 0; i < radii.size(); ++i) sorted_radii[i] = radii[order[i].second];
+  radii = std::move(sorted_radii);
 }
 
-// Soft-potential forces; returns the smallest centre distance below the cutoff (the cutoff if none).
-double soft_forces(detail::CellGrid& grid, const Positions& x, Positions& force) {
+// Soft-potential forces, r_c = 1.01 (a_i + a_j) per pair; returns the smallest r / (a_i + a_j) below
+// the cutoff (the cutoff factor if none): at equal radii the smallest centre distance in d.
+double soft_forces(detail::CellGrid& grid, const Positions& x, const Contacts& contacts, Positions& force) {
   grid.assign(x);
-  double min_r2 = soft_cutoff * soft_cutoff;
+  double min_ratio2 = soft_cutoff * soft_cutoff;
   constexpr double amplitude = 1.0;
   for (std::size_t i = 0; i < x.size(); ++i) {
+    const int id = static_cast<int>(i);
     Vec3 f = Vec3::Zero();
-    grid.for_each_neighbour(grid.position(static_cast<int>(i)), static_cast<int>(i),
-                            [&](int, const Vec3& dr, double r2) {
-                              min_r2 = std::min(min_r2, r2);
-                              const double r = std::sqrt(r2);
-                              if (r > 0)  // -dE/dr along -dr: pushes i away from j
-                                f -= amplitude * pi / soft_cutoff * std::sin(pi * r / soft_cutoff) / r * dr;
-                              return true;
-                            });
+    grid.for_each_neighbour(grid.position(id), id, [&](int j, const Vec3& dr, double r2) {
+      const double contact = contacts(id, j), cutoff = soft_cutoff * contact;
+      if (r2 >= cutoff * cutoff) return true;  // within the grid's range (the largest pair's), not this pair's
+      min_ratio2 = std::min(min_ratio2, r2 / (contact * contact));
+      const double r = std::sqrt(r2);
+      if (r > 0)  // -dE/dr along -dr: pushes i away from j
+        f -= amplitude * pi / cutoff * std::sin(pi * r / cutoff) / r * dr;
+      return true;
+    });
     force[i] = f;
   }
-  return std::sqrt(min_r2);
+  return std::sqrt(min_ratio2);
 }
 
 double dot(const Positions& a, const Positions& b) {
@@ -120,15 +161,15 @@ double dot(const Positions& a, const Positions& b) {
   return sum;
 }
 
-// FIRE (Bitzek et al. 2006, with the velocity mixing after the Euler kick as in FIRE 2.0) until the
-// closest pair is at least d apart. Returns the iterations used.
-int remove_overlaps(Positions& x, double edge, int max_iterations) {
-  detail::CellGrid grid(cubic_box(edge), soft_cutoff);
+// FIRE (Bitzek et al. 2006, with the velocity mixing after the Euler kick as in FIRE 2.0) until every
+// pair is at least a_i + a_j apart. Returns the iterations used.
+int remove_overlaps(Positions& x, const Contacts& contacts, double edge, int max_iterations) {
+  detail::CellGrid grid(cubic_box(edge), soft_cutoff * contacts.largest());
   constexpr double dt_start = 0.05, dt_max = 0.25, dt_min = 1e-3, max_step = 0.1;
   constexpr double alpha_start = 0.1, f_alpha = 0.99, f_inc = 1.1, f_dec = 0.5;
   constexpr int n_min = 5;
   Positions v(x.size(), Vec3::Zero()), f(x.size());
-  double dt = dt_start, alpha = alpha_start, min_distance = soft_forces(grid, x, f);
+  double dt = dt_start, alpha = alpha_start, min_distance = soft_forces(grid, x, contacts, f);
   int positive_steps = 0;
   for (int iteration = 0; iteration < max_iterations; ++iteration) {
     if (min_distance >= hard_core) return iteration;
@@ -153,13 +194,14 @@ int remove_overlaps(Positions& x, double edge, int max_iterations) {
       if (length > max_step) step *= max_step / length;
       x[i] += step;
     }
-    min_distance = soft_forces(grid, x, f);
+    min_distance = soft_forces(grid, x, contacts, f);
   }
   if (min_distance >= hard_core) return max_iterations;
   throw std::runtime_error("configuration: the soft-potential minimiser did not remove the overlaps "
                            "within " + std::to_string(max_iterations) +
                            " iterations (closest pair at " + shortest(min_distance) +
-                           " d); phi is too close to jamming or the iteration cap too low");
+                           " of its contact distance a_i + a_j, = d at equal radii); phi is too close to "
+                           "jamming or the iteration cap too low");
 }
 
 Positions replicate_box(const Positions& base, double edge, int copies) {
@@ -172,6 +214,14 @@ Positions replicate_box(const Positions& base, double edge, int copies) {
   return result;
 }
 
+// The radii of replicate_box's copies, in its order.
+std::vector<double> replicate_radii(const std::vector<double>& base, int copies) {
+  std::vector<double> result;
+  result.reserve(base.size() * copies * copies * copies);
+  for (int n = 0; n < copies * copies * copies; ++n) result.insert(result.end(), base.begin(), base.end());
+  return result;
+}
+
 struct Randomisation {
   double mean_displacement = 0;  // in d
   int sweeps = 0;
@@ -180,10 +230,10 @@ struct Randomisation {
 
 // Hard-sphere Monte Carlo moves that never create an overlap, sweeping particles in order, with the
 // step size tuned between sweeps towards 30-50 % acceptance.
-Randomisation randomise(Positions& x, double edge, const ConfigurationRequest& request,
+Randomisation randomise(Positions& x, const Contacts& contacts, double edge, const ConfigurationRequest& request,
                         Random& random) {
   Randomisation result;
-  detail::CellGrid grid(cubic_box(edge), hard_core);
+  detail::CellGrid grid(cubic_box(edge), hard_core * contacts.largest());
   grid.assign(x);
   Positions displacement(x.size(), Vec3::Zero());
   double step = 0.1;
@@ -195,7 +245,10 @@ Randomisation randomise(Positions& x, double edge, const ConfigurationRequest& r
       const int id = static_cast<int>(i);
       const Vec3 move(step * random.symmetric(), step * random.symmetric(), step * random.symmetric());
       const Vec3 trial = grid.position(id) + move;
-      const bool free = grid.for_each_neighbour(trial, id, [](int, const Vec3&, double) { return false; });
+      const bool free = grid.for_each_neighbour(trial, id, [&](int j, const Vec3&, double r2) {
+        const double closest = hard_core * contacts(id, j);
+        return r2 >= closest * closest;  // false (stop: not free) for a pair closer than its hard core
+      });
       if (!free) continue;
       grid.move(id, trial);
       displacement[i] += move;
@@ -224,18 +277,26 @@ void wrap_all(Positions& x, double edge) {
     }
 }
 
-double min_centre_distance(const Positions& x, double edge) {
-  const double search = std::min(1.5, 0.49 * edge);
+struct Separations {
+  double min_centre_distance = 0;  // in d
+  double min_surface_gap = 0;      // min of r - a_i - a_j, in d
+};
+
+// Over pairs within 1.5 of the largest contact distance (or just under half the box).
+Separations separations(const Positions& x, const Contacts& contacts, double edge) {
+  const double search = std::min(1.5 * contacts.largest(), 0.49 * edge);
   detail::CellGrid grid(cubic_box(edge), search);
   grid.assign(x);
-  double min_r2 = search * search;
-  for (std::size_t i = 0; i < x.size(); ++i)
-    grid.for_each_neighbour(grid.position(static_cast<int>(i)), static_cast<int>(i),
-                            [&](int, const Vec3&, double r2) {
-                              min_r2 = std::min(min_r2, r2);
-                              return true;
-                            });
-  return std::sqrt(min_r2);
+  double min_r2 = search * search, min_gap = search;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const int id = static_cast<int>(i);
+    grid.for_each_neighbour(grid.position(id), id, [&](int j, const Vec3&, double r2) {
+      min_r2 = std::min(min_r2, r2);
+      min_gap = std::min(min_gap, std::sqrt(r2) - contacts(id, j));
+      return true;
+    });
+  }
+  return {std::sqrt(min_r2), min_gap};
 }
 
 }  // namespace
@@ -247,45 +308,48 @@ InitialConfiguration build_configuration(const ConfigurationRequest& request) {
   c.radius = request.radius;
   c.seed = request.seed;
   c.replicate = request.replicate;
-  double base_edge = 0;
-  if (request.count > 0) {
-    c.base_count = request.count;
-    base_edge = std::cbrt(request.count * reduced_sphere_volume / request.phi);
-  } else {
-    base_edge = request.box;
-    const double exact = request.phi * std::pow(base_edge, 3) / reduced_sphere_volume;
-    if (exact > std::numeric_limits<int>::max() / 2.0) throw std::invalid_argument("configuration: box too large");
-    c.base_count = static_cast<int>(std::lround(exact));
-    if (c.base_count < 1)
-      throw std::invalid_argument("configuration: a base box of edge " + shortest(base_edge) +
-                                  " d holds no sphere at phi = " + shortest(request.phi));
-  }
-  if (!(base_edge > 2 * soft_cutoff))
-    throw std::invalid_argument("configuration: the base box edge " + shortest(base_edge) +
-                                " d must exceed " + shortest(2 * soft_cutoff) +
-                                " d (use more spheres or a larger box)");
   Random random(request.seed);
+  ConfigurationLayout layout = plan(request, random);
+  c.base_count = layout.base_count;
+  const double base_edge = layout.base_edge;
+  if (c.base_count < 1)
+    throw std::invalid_argument("configuration: a base box of edge " + shortest(base_edge) +
+                                " d holds no sphere at phi = " + shortest(request.phi));
+  std::vector<double> radii = std::move(layout.reduced_radii);
+  const Contacts base_contacts(radii);
+  if (!(base_edge > 2 * soft_cutoff * base_contacts.largest()))
+    throw std::invalid_argument("configuration: the base box edge " + shortest(base_edge) +
+                                " d must exceed " + shortest(2 * soft_cutoff * base_contacts.largest()) +
+                                " d (use more spheres or a larger box)");
   Positions x = random_placement(c.base_count, base_edge, random);
-  sort_spatially(x, base_edge);
-  c.minimiser_iterations = remove_overlaps(x, base_edge, request.max_minimiser_iterations);
+  sort_spatially(x, radii, base_edge);
+  c.minimiser_iterations = remove_overlaps(x, Contacts(radii), base_edge, request.max_minimiser_iterations);
   const double edge = base_edge * request.replicate;
   if (request.replicate > 1) {
     x = replicate_box(x, base_edge, request.replicate);
-    const Randomisation randomisation = randomise(x, edge, request, random);
+    radii = replicate_radii(radii, request.replicate);
+    const Randomisation randomisation = randomise(x, Contacts(radii), edge, request, random);
     c.mean_displacement_diameters = randomisation.mean_displacement;
     c.randomise_sweeps = randomisation.sweeps;
     c.acceptance = randomisation.acceptance;
   }
   wrap_all(x, edge);
   const double diameter = 2 * request.radius;
-  c.min_centre_distance = min_centre_distance(x, edge) * diameter;
+  const Contacts contacts(radii);
+  const Separations closest = separations(x, contacts, edge);
+  c.min_centre_distance = closest.min_centre_distance * diameter;
+  c.min_surface_gap = closest.min_surface_gap * diameter;
   for (auto& p : x) p *= diameter;
+  for (auto& r : radii) r *= diameter;
   c.positions = std::move(x);
+  c.radii = std::move(radii);
   c.box_lengths = Vec3::Constant(edge * diameter);
-  c.phi = static_cast<double>(c.positions.size()) * sphere_volume(c.radius) / c.box_lengths.prod();
-  if (edge > 2 * neighbour_range_diameters) {
-    const StructureSummary s =
-        summarize_structure(c.positions, LeesEdwardsBox(c.box_lengths, 0.0), diameter);
+  c.phi = c.radii.empty() ? static_cast<double>(c.positions.size()) * sphere_volume(c.radius) / c.box_lengths.prod()
+                          : total_sphere_volume(c.radii) / c.box_lengths.prod();
+  if (edge > 2 * neighbour_range_diameters * contacts.largest()) {
+    const LeesEdwardsBox box(c.box_lengths, 0.0);
+    const StructureSummary s = c.radii.empty() ? summarize_structure(c.positions, box, diameter)
+                                               : summarize_structure(c.positions, box, c.radii);
     c.mean_q6 = s.mean_q6;
     c.crystalline_fraction = s.crystalline_fraction;
   } else {
@@ -293,6 +357,16 @@ InitialConfiguration build_configuration(const ConfigurationRequest& request) {
   }
   c.setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return c;
+}
+
+ConfigurationLayout configuration_layout(const ConfigurationRequest& request) {
+  validate_shape(request);
+  Random random(request.seed);
+  return plan(request, random);
+}
+
+double configuration_box_edge(const ConfigurationRequest& request) {
+  return configuration_layout(request).base_edge * request.replicate * (2 * request.radius);
 }
 
 std::string configuration_cache_key(const ConfigurationRequest& request) {
@@ -308,6 +382,7 @@ std::string configuration_cache_key(const ConfigurationRequest& request) {
   if (request.replicate > 1)
     key << "-disp" << shortest(request.target_displacement_diameters) << "-sweeps"
         << request.max_sweeps;
+  if (!request.sizes.monodisperse()) key << "-" << request.sizes.key();
   return key.str();
 }
 

@@ -125,12 +125,44 @@ std::string content_checksum(const InitialConfiguration& c) {
   const double numbers[6] = {c.box_lengths.x(), c.box_lengths.y(), c.box_lengths.z(), c.radius, c.phi,
                              c.min_centre_distance};
   add(numbers, sizeof numbers);
+  // Only files with radii hash them (and their min_surface_gap): files of one radius keep their checksum.
+  if (!c.radii.empty()) {
+    add(c.radii.data(), c.radii.size() * sizeof(double));
+    add(&c.min_surface_gap, sizeof c.min_surface_gap);
+  }
   const std::int64_t integers[3] = {static_cast<std::int64_t>(c.seed), c.base_count, c.replicate};
   add(integers, sizeof integers);
   add(c.cache_key.data(), c.cache_key.size());
   char text[17];
   std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
   return text;
+}
+
+// Dataset `radii` [N] (a size distribution's configuration only).
+void write_radii(hid_t file, const InitialConfiguration& c, hid_t dataset_creation) {
+  if (c.radii.size() != c.positions.size())
+    throw std::runtime_error("configuration file: " + std::to_string(c.radii.size()) + " radii for " +
+                             std::to_string(c.positions.size()) + " positions");
+  const hsize_t n = c.radii.size();
+  Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose, "dataspace");
+  Handle dataset(H5Dcreate2(file, "radii", H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, dataset_creation, H5P_DEFAULT),
+                 H5Dclose, "cannot create dataset radii");
+  check(H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, c.radii.data()),
+        "cannot write radii");
+}
+
+std::vector<double> read_radii(hid_t file, std::size_t count) {
+  Handle dataset(H5Dopen2(file, "radii", H5P_DEFAULT), H5Dclose, "cannot open dataset radii");
+  Handle space(H5Dget_space(dataset.get()), H5Sclose, "dataspace");
+  hsize_t n = 0;
+  if (H5Sget_simple_extent_ndims(space.get()) != 1 || H5Sget_simple_extent_dims(space.get(), &n, nullptr) < 0 ||
+      n != count)
+    throw std::runtime_error("configuration file: radii must hold one radius per position");
+  std::vector<double> radii(n);
+  if (n > 0)
+    check(H5Dread(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, radii.data()),
+          "cannot read radii");
+  return radii;
 }
 
 void write_file(const std::string& path, const InitialConfiguration& c) {
@@ -153,6 +185,7 @@ void write_file(const std::string& path, const InitialConfiguration& c) {
   if (!flat.empty())
     check(H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, flat.data()),
           "cannot write positions");
+  if (!c.radii.empty()) write_radii(f, c, dataset_creation.get());
   // The same dataset under H5MD's names, so readers of H5MD (particles.from) take the file as is.
   Handle group_creation(H5Pcreate(H5P_GROUP_CREATE), H5Pclose, "property list");
   check(H5Pset_obj_track_times(group_creation.get(), false), "track times");
@@ -161,6 +194,9 @@ void write_file(const std::string& path, const InitialConfiguration& c) {
            std::string("cannot create group ") + name);
   check(H5Lcreate_hard(dataset.get(), ".", f, "particles/all/position", H5P_DEFAULT, H5P_DEFAULT),
         "cannot link particles/all/position");
+  if (!c.radii.empty())
+    check(H5Lcreate_hard(f, "radii", f, "particles/all/radius", H5P_DEFAULT, H5P_DEFAULT),
+          "cannot link particles/all/radius");
   {
     const hsize_t three = 3;
     Handle edge_space(H5Screate_simple(1, &three, nullptr), H5Sclose, "dataspace");
@@ -187,6 +223,7 @@ void write_file(const std::string& path, const InitialConfiguration& c) {
   write_int(f, "minimiser_iterations", c.minimiser_iterations);
   write_double(f, "mean_q6", c.mean_q6);
   write_double(f, "crystalline_fraction", c.crystalline_fraction);
+  if (!c.radii.empty()) write_double(f, "min_surface_gap", c.min_surface_gap);
   if (!c.cache_key.empty()) write_string(f, "cache_key", c.cache_key);
   write_string(f, "content_checksum", content_checksum(c));
   check(H5Fflush(f, H5F_SCOPE_GLOBAL), "cannot flush " + path);
@@ -255,6 +292,12 @@ InitialConfiguration read_initial_configuration(const std::string& path) {
   c.mean_q6 = read_double(f, "mean_q6");
   c.crystalline_fraction = read_double(f, "crystalline_fraction");
   c.setup_seconds = 0;
+  if (H5Lexists(f, "radii", H5P_DEFAULT) > 0) {
+    c.radii = read_radii(f, c.positions.size());
+    c.min_surface_gap = read_double(f, "min_surface_gap");
+  } else {
+    c.min_surface_gap = c.min_centre_distance - 2 * c.radius;
+  }
   if (H5Aexists(f, "cache_key") > 0) c.cache_key = read_string(f, "cache_key");
   if (H5Aexists(f, "content_checksum") > 0) {
     if (read_string(f, "content_checksum") != content_checksum(c))

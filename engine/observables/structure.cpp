@@ -6,6 +6,7 @@
 #include <string>
 
 #include "engine/config/cell_grid.hpp"
+#include "engine/config/size_distribution.hpp"
 
 namespace froth {
 namespace {
@@ -21,19 +22,58 @@ double number_density(const Positions& positions, const LeesEdwardsBox& box) {
   return static_cast<double>(positions.size()) / box.volume();
 }
 
-// Every neighbour vector within `cutoff`, per particle.
-std::vector<std::vector<Vec3>> neighbour_vectors(const Positions& positions,
-                                                 const LeesEdwardsBox& box, double cutoff) {
+// Each particle's neighbours within `cutoff` that `keep(i, j, r2)` accepts: partner indices and pair
+// vectors, in the grid's order.
+struct Neighbourhood {
+  std::vector<std::vector<int>> partners;
+  std::vector<std::vector<Vec3>> vectors;
+};
+
+template <class Keep>
+Neighbourhood gather_neighbours(const Positions& positions, const LeesEdwardsBox& box, double cutoff, Keep keep) {
   detail::CellGrid grid(box, cutoff);
   grid.assign(positions);
-  std::vector<std::vector<Vec3>> neighbours(positions.size());
-  for (std::size_t i = 0; i < positions.size(); ++i)
-    grid.for_each_neighbour(grid.position(static_cast<int>(i)), static_cast<int>(i),
-                            [&](int, const Vec3& dr, double) {
-                              neighbours[i].push_back(dr);
-                              return true;
-                            });
-  return neighbours;
+  Neighbourhood n;
+  n.partners.resize(positions.size());
+  n.vectors.resize(positions.size());
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    const int id = static_cast<int>(i);
+    grid.for_each_neighbour(grid.position(id), id, [&](int j, const Vec3& dr, double r2) {
+      if (!keep(id, j, r2)) return true;
+      n.partners[i].push_back(j);
+      n.vectors[i].push_back(dr);
+      return true;
+    });
+  }
+  return n;
+}
+
+// Every neighbour within `cutoff`.
+Neighbourhood neighbours_within(const Positions& positions, const LeesEdwardsBox& box, double cutoff) {
+  return gather_neighbours(positions, box, cutoff, [](int, int, double) { return true; });
+}
+
+std::vector<std::vector<Vec3>> neighbour_vectors(const Positions& positions,
+                                                 const LeesEdwardsBox& box, double cutoff) {
+  return neighbours_within(positions, box, cutoff).vectors;
+}
+
+void require_radii(const std::vector<double>& radii, const Positions& positions) {
+  if (radii.size() != positions.size())
+    throw std::invalid_argument("structure: " + std::to_string(radii.size()) + " radii for " +
+                                std::to_string(positions.size()) + " particles");
+  for (double r : radii) require_positive(r, "every radius");
+}
+
+// Mixed sizes: neighbours with r_ij < range (a_i + a_j).
+Neighbourhood pair_scaled_neighbours(const Positions& positions, const LeesEdwardsBox& box,
+                                     const std::vector<double>& radii, double range_diameters) {
+  require_positive(range_diameters, "range");
+  const double largest = *std::max_element(radii.begin(), radii.end());
+  return gather_neighbours(positions, box, range_diameters * 2 * largest, [&](int i, int j, double r2) {
+    const double range = range_diameters * (radii[i] + radii[j]);
+    return r2 < range * range;
+  });
 }
 
 // Y_lm(n) for m = 0..l. With s = sin(theta), P_l^m(cos theta) = s^m Q_l^m(cos theta) where Q obeys
@@ -85,6 +125,46 @@ double full_dot(const std::vector<Complex>& a, const std::vector<Complex>& b) {
   double sum = (a[0] * std::conj(b[0])).real();
   for (std::size_t m = 1; m < a.size(); ++m) sum += 2 * (a[m] * std::conj(b[m])).real();
   return sum;
+}
+
+// ten Wolde-Frenkel crystallinity over the given bonds.
+Crystallinity connected_bonds(const Neighbourhood& neighbours, const CrystallinityOptions& options) {
+  constexpr int l = 6;
+  const std::size_t n = neighbours.partners.size();
+  const auto q = bond_order_vectors(neighbours.vectors, l);
+  std::vector<double> norm(q.size());
+  for (std::size_t i = 0; i < q.size(); ++i) norm[i] = std::sqrt(full_dot(q[i], q[i]));
+
+  Crystallinity result;
+  result.connections.assign(n, 0);
+  result.crystalline.assign(n, false);
+  std::size_t crystalline = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int j : neighbours.partners[i]) {
+      if (norm[i] == 0 || norm[j] == 0) continue;
+      if (full_dot(q[i], q[j]) / (norm[i] * norm[j]) > options.bond_threshold)
+        ++result.connections[i];
+    }
+    result.crystalline[i] = result.connections[i] >= options.min_connections;
+    crystalline += result.crystalline[i] ? 1 : 0;
+  }
+  result.fraction = n == 0 ? 0.0 : static_cast<double>(crystalline) / static_cast<double>(n);
+  return result;
+}
+
+std::vector<double> q_magnitudes(const std::vector<std::vector<Vec3>>& neighbours, int l) {
+  if (l < 0) throw std::invalid_argument("steinhardt_q: l must be >= 0");
+  const auto q = bond_order_vectors(neighbours, l);
+  std::vector<double> result(q.size());
+  for (std::size_t i = 0; i < q.size(); ++i)
+    result[i] = std::sqrt(4 * pi / (2 * l + 1) * full_dot(q[i], q[i]));
+  return result;
+}
+
+double mean_of(const std::vector<double>& values) {
+  double sum = 0;
+  for (double v : values) sum += v;
+  return sum / static_cast<double>(values.size());
 }
 
 }  // namespace
@@ -149,50 +229,53 @@ std::vector<double> steinhardt_q(const Positions& positions, const LeesEdwardsBo
   require_positive(diameter, "diameter");
   require_positive(range_diameters, "range");
   if (l < 0) throw std::invalid_argument("steinhardt_q: l must be >= 0");
-  const auto q = bond_order_vectors(neighbour_vectors(positions, box, range_diameters * diameter), l);
-  std::vector<double> result(positions.size());
-  for (std::size_t i = 0; i < q.size(); ++i)
-    result[i] = std::sqrt(4 * pi / (2 * l + 1) * full_dot(q[i], q[i]));
-  return result;
+  return q_magnitudes(neighbour_vectors(positions, box, range_diameters * diameter), l);
+}
+
+std::vector<double> steinhardt_q(const Positions& positions, const LeesEdwardsBox& box,
+                                 const std::vector<double>& radii, int l, double range_diameters) {
+  require_radii(radii, positions);
+  if (equal_radii(radii)) return steinhardt_q(positions, box, radii.empty() ? 1.0 : 2 * radii.front(), l, range_diameters);
+  if (l < 0) throw std::invalid_argument("steinhardt_q: l must be >= 0");
+  return q_magnitudes(pair_scaled_neighbours(positions, box, radii, range_diameters).vectors, l);
+}
+
+std::vector<double> local_correlation(const Positions& positions, const LeesEdwardsBox& box,
+                                      const std::vector<double>& radii, double range_diameters) {
+  require_radii(radii, positions);
+  if (equal_radii(radii))
+    return local_correlation(positions, box, radii.empty() ? 1.0 : 2 * radii.front(), range_diameters);
+  const Neighbourhood neighbours = pair_scaled_neighbours(positions, box, radii, range_diameters);
+  // sum_j (a_i + a_j)^3 = N a_i^3 + 3 a_i^2 S1 + 3 a_i S2 + S3, S_k = sum_j a_j^k (j = i included).
+  double s1 = 0, s2 = 0, s3 = 0;
+  for (double a : radii) {
+    s1 += a;
+    s2 += a * a;
+    s3 += a * a * a;
+  }
+  const double n = static_cast<double>(radii.size());
+  const double scale = sphere_volume(range_diameters) / box.volume();
+  std::vector<double> correlation(positions.size());
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    const double a = radii[i];
+    const double ideal = scale * (n * a * a * a + 3 * a * a * s1 + 3 * a * s2 + s3);
+    correlation[i] = static_cast<double>(neighbours.vectors[i].size()) / ideal;
+  }
+  return correlation;
+}
+
+Crystallinity crystallinity(const Positions& positions, const LeesEdwardsBox& box, const std::vector<double>& radii,
+                            const CrystallinityOptions& options) {
+  require_radii(radii, positions);
+  if (equal_radii(radii)) return crystallinity(positions, box, radii.empty() ? 1.0 : 2 * radii.front(), options);
+  return connected_bonds(pair_scaled_neighbours(positions, box, radii, options.range_diameters), options);
 }
 
 Crystallinity crystallinity(const Positions& positions, const LeesEdwardsBox& box, double diameter,
                             const CrystallinityOptions& options) {
   require_positive(diameter, "diameter");
   require_positive(options.range_diameters, "range");
-  constexpr int l = 6;
-  const double range = options.range_diameters * diameter;
-  detail::CellGrid grid(box, range);
-  grid.assign(positions);
-  std::vector<std::vector<int>> partners(positions.size());
-  std::vector<std::vector<Vec3>> neighbours(positions.size());
-  for (std::size_t i = 0; i < positions.size(); ++i)
-    grid.for_each_neighbour(grid.position(static_cast<int>(i)), static_cast<int>(i),
-                            [&](int j, const Vec3& dr, double) {
-                              partners[i].push_back(j);
-                              neighbours[i].push_back(dr);
-                              return true;
-                            });
-  const auto q = bond_order_vectors(neighbours, l);
-  std::vector<double> norm(q.size());
-  for (std::size_t i = 0; i < q.size(); ++i) norm[i] = std::sqrt(full_dot(q[i], q[i]));
-
-  Crystallinity result;
-  result.connections.assign(positions.size(), 0);
-  result.crystalline.assign(positions.size(), false);
-  std::size_t crystalline = 0;
-  for (std::size_t i = 0; i < positions.size(); ++i) {
-    for (int j : partners[i]) {
-      if (norm[i] == 0 || norm[j] == 0) continue;
-      if (full_dot(q[i], q[j]) / (norm[i] * norm[j]) > options.bond_threshold)
-        ++result.connections[i];
-    }
-    result.crystalline[i] = result.connections[i] >= options.min_connections;
-    crystalline += result.crystalline[i] ? 1 : 0;
-  }
-  result.fraction =
-      positions.empty() ? 0.0 : static_cast<double>(crystalline) / static_cast<double>(positions.size());
-  return result;
+  return connected_bonds(neighbours_within(positions, box, options.range_diameters * diameter), options);
 }
 
 RadialDistribution radial_distribution(const Positions& positions, const LeesEdwardsBox& box,
@@ -221,14 +304,19 @@ StructureSummary summarize_structure(const Positions& positions, const LeesEdwar
                                      double diameter, const CrystallinityOptions& options) {
   StructureSummary summary;
   if (positions.empty()) return summary;
-  const auto mean = [](const std::vector<double>& values) {
-    double sum = 0;
-    for (double v : values) sum += v;
-    return sum / static_cast<double>(values.size());
-  };
-  summary.mean_correlation = mean(local_correlation(positions, box, diameter, options.range_diameters));
-  summary.mean_q6 = mean(steinhardt_q(positions, box, diameter, 6, options.range_diameters));
+  summary.mean_correlation = mean_of(local_correlation(positions, box, diameter, options.range_diameters));
+  summary.mean_q6 = mean_of(steinhardt_q(positions, box, diameter, 6, options.range_diameters));
   summary.crystalline_fraction = crystallinity(positions, box, diameter, options).fraction;
+  return summary;
+}
+
+StructureSummary summarize_structure(const Positions& positions, const LeesEdwardsBox& box,
+                                     const std::vector<double>& radii, const CrystallinityOptions& options) {
+  StructureSummary summary;
+  if (positions.empty()) return summary;
+  summary.mean_correlation = mean_of(local_correlation(positions, box, radii, options.range_diameters));
+  summary.mean_q6 = mean_of(steinhardt_q(positions, box, radii, 6, options.range_diameters));
+  summary.crystalline_fraction = crystallinity(positions, box, radii, options).fraction;
   return summary;
 }
 

@@ -3,6 +3,11 @@
 // the LeesEdwardsBox they live in (pair vectors by minimum image, Lees-Edwards shift included) and the
 // particle diameter d; neighbour ranges are given in diameters. Each box edge must exceed twice the
 // largest range used (std::invalid_argument otherwise).
+//
+// Mixed sizes (issue 17, docs/polydispersity.md): the overloads taking one radius per particle scale
+// every neighbour range with the pair, range (a_i + a_j) (= range d at equal radii), and Eq. 6.1
+// divides by the ideal-gas count within those pair ranges. Given equal radii they are the diameter
+// forms exactly (they call them).
 #include <complex>
 #include <vector>
 
@@ -19,6 +24,12 @@ inline constexpr double neighbour_range_diameters = 1.5;
 // (N/V) (4/3) pi (range d)^3. One number per particle.
 std::vector<double> local_correlation(const Positions& positions, const LeesEdwardsBox& box,
                                       double diameter,
+                                      double range_diameters = neighbour_range_diameters);
+
+// Mixed sizes: neighbours j of i with r_ij < range (a_i + a_j), divided by the ideal-gas count
+// sum_j (1/V) (4/3) pi (range (a_i + a_j))^3 over all N particles j (i included, as N/V above).
+std::vector<double> local_correlation(const Positions& positions, const LeesEdwardsBox& box,
+                                      const std::vector<double>& radii,
                                       double range_diameters = neighbour_range_diameters);
 
 // Eq. 6.1 resolved in shells [k w, (k+1) w) of width w = shell_diameters * d up to range * d:
@@ -43,6 +54,10 @@ std::complex<double> spherical_harmonic(int l, int m, const Vec3& n);
 std::vector<double> steinhardt_q(const Positions& positions, const LeesEdwardsBox& box,
                                  double diameter, int l = 6,
                                  double range_diameters = neighbour_range_diameters);
+// Mixed sizes: neighbours j of i with r_ij < range (a_i + a_j).
+std::vector<double> steinhardt_q(const Positions& positions, const LeesEdwardsBox& box,
+                                 const std::vector<double>& radii, int l = 6,
+                                 double range_diameters = neighbour_range_diameters);
 
 // ten Wolde-Frenkel crystalline particles: a bond i-j (r_ij < range d) is "connected" when the
 // normalised product sum_m q6m(i) q6m(j)* / (|q6(i)| |q6(j)|) exceeds bond_threshold; a particle
@@ -58,6 +73,9 @@ struct Crystallinity {
   double fraction = 0;           // of crystalline particles
 };
 Crystallinity crystallinity(const Positions& positions, const LeesEdwardsBox& box, double diameter,
+                            const CrystallinityOptions& options = {});
+// Mixed sizes: bonds i-j with r_ij < range (a_i + a_j).
+Crystallinity crystallinity(const Positions& positions, const LeesEdwardsBox& box, const std::vector<double>& radii,
                             const CrystallinityOptions& options = {});
 
 // Radial distribution g(r) in bins of width r_max / bins over [0, r_max), normalised by the ideal
@@ -78,5 +96,7 @@ struct StructureSummary {
 };
 StructureSummary summarize_structure(const Positions& positions, const LeesEdwardsBox& box,
                                      double diameter, const CrystallinityOptions& options = {});
+StructureSummary summarize_structure(const Positions& positions, const LeesEdwardsBox& box,
+                                     const std::vector<double>& radii, const CrystallinityOptions& options = {});
 
 }  // namespace froth

@@ -4,6 +4,7 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "engine/case/configuration_file.hpp"
 #include "engine/config/configuration.hpp"
 
 namespace froth {
@@ -13,6 +14,7 @@ namespace {
 ConfigurationRequest request_for(const Case& c) {
   ConfigurationRequest request;
   request.radius = c.particles.radius;
+  request.sizes = c.particles.size_distribution;
   request.phi = c.particles.phi;
   request.seed = c.seed;
   if (c.particles.box && c.particles.replicate) {
@@ -24,8 +26,13 @@ ConfigurationRequest request_for(const Case& c) {
   return request;
 }
 
+// Only where radii differ: monodisperse results stay as they were.
+void add_radius_statistics(Json& summary, const std::vector<double>& radii) {
+  if (!equal_radii(radii)) summary["radius_statistics"] = radius_statistics_json(radii);
+}
+
 Json describe(const InitialConfiguration& configuration) {
-  return {{"count", configuration.positions.size()},
+  Json summary = {{"count", configuration.positions.size()},
           {"phi", configuration.phi},
           {"min_centre_distance", configuration.min_centre_distance},
           {"mean_displacement_diameters", configuration.mean_displacement_diameters},
@@ -34,11 +41,15 @@ Json describe(const InitialConfiguration& configuration) {
           {"crystalline_fraction", std::isfinite(configuration.crystalline_fraction)
                                        ? Json(configuration.crystalline_fraction)
                                        : Json(nullptr)}};
+  if (!configuration.radii.empty()) summary["min_surface_gap"] = configuration.min_surface_gap;
+  add_radius_statistics(summary, configuration.radii);
+  return summary;
 }
 
 StartingPositions from_configuration(const InitialConfiguration& configuration, Json summary) {
   StartingPositions start;
   start.positions = configuration.positions;
+  start.radii = configuration.radii;
   start.box_lengths = configuration.box_lengths;
   start.summary = describe(configuration);
   start.summary.update(summary);
@@ -58,6 +69,7 @@ std::string cache_mismatch(const InitialConfiguration& cached, const Configurati
                         : static_cast<std::size_t>(cached.base_count) * request.replicate * request.replicate *
                               request.replicate;
   if (cached.positions.size() != expected || cached.replicate != request.replicate) return "its particle count differs";
+  if (request.sizes.monodisperse() != cached.radii.empty()) return "its radii do not match the size distribution";
   return "";
 }
 
@@ -86,20 +98,40 @@ StartingPositions built(const Case& c, const std::string& cache_dir) {
   return from_configuration(configuration, {{"source", "built"}, {"file", cached.string()}});
 }
 
+// particles.from: froth's own files with their checksum and build record; H5MD and JSON as read.
+StartingPositions from_file(const std::string& path) {
+  const std::string bytes = case_file::read_bytes(path);
+  if (case_file::is_froth_configuration(path, bytes))
+    return from_configuration(read_initial_configuration(path), {{"source", "file"}, {"file", path}});
+  const case_file::ConfigurationContent content = case_file::read_configuration(path, bytes);
+  StartingPositions start;
+  for (const auto& x : content.positions) start.positions.emplace_back(x[0], x[1], x[2]);
+  start.radii = content.radii;
+  start.box_lengths = Vec3(content.box_lengths[0], content.box_lengths[1], content.box_lengths[2]);
+  start.summary = {{"source", "file"}, {"file", path}, {"count", start.positions.size()}};
+  add_radius_statistics(start.summary, start.radii);
+  return start;
+}
+
 }  // namespace
+
+Json radius_statistics_json(const std::vector<double>& radii) {
+  const RadiusStatistics s = radius_statistics(radii);
+  return {{"mean", s.mean}, {"sd", s.sd}, {"min", s.min}, {"max", s.max}};
+}
 
 StartingPositions starting_positions(const Case& c, const std::string& config_cache_dir) {
   const auto& lengths = c.particles.box_lengths;
   if (!c.particles.positions.empty()) {
     StartingPositions start;
     start.positions = c.particles.positions;
+    start.radii = c.particles.radii;
     if (lengths.size() == 3) start.box_lengths = Vec3(lengths[0], lengths[1], lengths[2]);
     start.summary = {{"source", "inline"}, {"count", start.positions.size()}};
+    add_radius_statistics(start.summary, start.radii);
     return start;
   }
-  if (c.particles.from)
-    return from_configuration(read_initial_configuration(*c.particles.from),
-                              {{"source", "file"}, {"file", *c.particles.from}});
+  if (c.particles.from) return from_file(*c.particles.from);
   return built(c, config_cache_dir);
 }
 

@@ -104,9 +104,23 @@ Json SolverStatistics::to_json() const {
           {"max_residual", residual_max_}};
 }
 
-void OverlapStatistics::add(const PairStatistics& pairs, double radius) {
+void OverlapStatistics::add(const PairStatistics& pairs, double radius) { add_at_contact(pairs, 2 * radius); }
+
+void OverlapStatistics::add(const PairStatistics& pairs, const std::vector<double>& radii) {
+  const bool paired = pairs.closest_i >= 0 && pairs.closest_j >= 0;
+  add_at_contact(pairs, paired ? radii.at(pairs.closest_i) + radii.at(pairs.closest_j) : 0.0);
+}
+
+Json OverlapStatistics::to_json(double radius) const { return json_at_contact(2 * radius); }
+
+Json OverlapStatistics::to_json(const std::vector<double>& radii) const {
+  const bool paired = closest_i_ >= 0 && closest_j_ >= 0;
+  return json_at_contact(paired ? radii.at(closest_i_) + radii.at(closest_j_) : 0.0);
+}
+
+void OverlapStatistics::add_at_contact(const PairStatistics& pairs, double contact_distance) {
   ++samples_;
-  const double gap = pairs.min_centre_distance - 2 * radius;
+  const double gap = pairs.min_centre_distance - contact_distance;
   if (gap < min_gap_) {
     min_gap_ = gap;
     closest_i_ = pairs.closest_i;
@@ -118,9 +132,9 @@ void OverlapStatistics::add(const PairStatistics& pairs, double radius) {
   max_pairs_at_cap_ = std::max(max_pairs_at_cap_, pairs.pairs_at_cap);
 }
 
-Json OverlapStatistics::to_json(double radius) const {
+Json OverlapStatistics::json_at_contact(double contact_distance) const {
   return {{"min_gap", finite_or_null(min_gap_)},
-          {"min_centre_distance_diameters", finite_or_null((min_gap_ + 2 * radius) / (2 * radius))},
+          {"min_centre_distance_diameters", finite_or_null((min_gap_ + contact_distance) / contact_distance)},
           {"closest_pair", {closest_i_, closest_j_}},
           {"deepest_overlap", deepest_overlap_},
           {"max_overlapping_pairs", max_overlapping_pairs_},

@@ -29,16 +29,25 @@ class SolverStatistics {
   double residual_max_ = 0;
 };
 
-// Tracks min gap and overlap statistics over a run (physics.md 7 validity).
+// Tracks min gap and overlap statistics over a run (physics.md 7 validity). The gap is that of the
+// pair with the smallest centre distance, r - a_i - a_j; `min_centre_distance_diameters` divides
+// that pair's r by its contact distance a_i + a_j (= d at equal radii). With mixed radii the pair
+// closest by centre distance need not have the smallest gap: min_gap is then an upper bound.
 class OverlapStatistics {
  public:
   void add(const PairStatistics& pairs, double radius);
   Json to_json(double radius) const;
+  // One radius per particle.
+  void add(const PairStatistics& pairs, const std::vector<double>& radii);
+  Json to_json(const std::vector<double>& radii) const;
   double min_gap() const { return min_gap_; }
   Json state() const;
   void restore(const Json& state);
 
  private:
+  void add_at_contact(const PairStatistics& pairs, double contact_distance);
+  Json json_at_contact(double contact_distance) const;
+
   double min_gap_ = INFINITY;
   int closest_i_ = -1, closest_j_ = -1;
   double deepest_overlap_ = 0;

@@ -93,7 +93,8 @@ class ShearRun {
     const auto setup_start = Clock::now();
     StartingPositions start = starting_positions(case_, context_.config_cache_dir);
     setup_seconds_ = seconds_since(setup_start);
-    dynamics_.emplace(case_, LeesEdwardsBox(start.box_lengths, case_.flow.shear_rate), std::move(start.positions));
+    dynamics_.emplace(case_, LeesEdwardsBox(start.box_lengths, case_.flow.shear_rate), std::move(start.positions),
+                      std::move(start.radii));
     result_["configuration"] = start.summary;
     result_["active_terms"] = dynamics_->active_terms();
     total_steps_ = std::llround(case_.run.strain / (case_.flow.shear_rate * case_.run.dt));
@@ -137,7 +138,7 @@ class ShearRun {
 
   void record_sample(double strain) {
     samples_.push_back(sample_viscosity(*dynamics_, case_, strain));
-    overlaps_.add(dynamics_->pair_statistics(), case_.particles.radius);
+    overlaps_.add(dynamics_->pair_statistics(), dynamics_->radii());
     if (!std::isfinite(samples_.back().eta_r))
       throw SimulationFailure("non-finite stress at strain " + std::to_string(strain));
     if (!context_.progress) return;
@@ -241,7 +242,7 @@ class ShearRun {
     result_["steps"] = dynamics_->step_count();
     result_["strain"] = dynamics_->box().strain();
     result_["min_gap"] = finite_or_null(overlaps_.min_gap());
-    result_["overlaps"] = overlaps_.to_json(case_.particles.radius);
+    result_["overlaps"] = overlaps_.to_json(dynamics_->radii());
     result_["solver"] = solver_.to_json();
     result_["neighbour_rebuilds"] = dynamics_->neighbour_rebuilds();
     result_["wall_seconds"] = wall_seconds_;
@@ -249,6 +250,7 @@ class ShearRun {
     result_["setup_seconds"] = setup_seconds_;
     result_["threads"] = context_.threads;
     if (case_.run.integrator == "inertial") {
+      // Of the reference particle (radius a, the number mean) when the radii differ.
       const double mass = case_.run.density * sphere_volume(case_.particles.radius);
       result_["stokes_number"] = mass * case_.flow.shear_rate / (6 * pi * case_.flow.viscosity * case_.particles.radius);
     }
@@ -272,11 +274,11 @@ class ShearRun {
     return result_;
   }
 
-  // physics.md 8 on the final configuration: dispersion (Eq. 6.1) and order (q6, crystallinity).
+  // physics.md 8 on the final configuration: dispersion (Eq. 6.1) and order (q6, crystallinity), with
+  // neighbour ranges scaled by each pair's radii (1.5 d at equal radii).
   Json final_structure() const {
     try {
-      const StructureSummary s =
-          summarize_structure(dynamics_->positions(), dynamics_->box(), 2 * case_.particles.radius);
+      const StructureSummary s = summarize_structure(dynamics_->positions(), dynamics_->box(), dynamics_->radii());
       return {{"g_eta_mean", finite_or_null(s.mean_correlation)},
               {"q6_mean", finite_or_null(s.mean_q6)},
               {"crystalline_fraction", finite_or_null(s.crystalline_fraction)}};

@@ -37,8 +37,13 @@ struct BodyRadii {
   double contact() const { return first + second; }
 };
 
+// particles.radii (resolved: present only when the two differ), else both particles.radius.
 BodyRadii body_radii(const Case& c) {
-  return {c.particles.radius, c.particles.radius};
+  const std::vector<double>& radii = c.particles.radii;
+  if (radii.empty()) return {c.particles.radius, c.particles.radius};
+  if (radii.size() != 2)
+    throw CaseError("particles.radii", "the squeeze scene takes the radii of its two bodies, [a1, a2]");
+  return {radii[0], radii[1]};
 }
 
 // |dh| per step as a fraction of the (floored) gap: Euler's error in t(h) is about half of it.
@@ -273,6 +278,8 @@ Json run_squeeze_scene(const Case& c, const RunContext& context) {
   const double force = c.scene_params.at("force").get<double>();
   const double initial_gap = c.scene_params.at("initial_gap").get<double>();
   const SqueezeEnd end = squeeze_end(c);
+  const BodyRadii bodies = body_radii(c);
+  const std::vector<double> radii{bodies.first, bodies.second};
   const std::unique_ptr<GapStepper> stepper = make_gap_stepper(c, initial_gap, force);
   result["active_terms"] = stepper->active_terms();
 
@@ -316,7 +323,7 @@ Json run_squeeze_scene(const Case& c, const RunContext& context) {
           continue;
         }
         solver.add(report);
-        overlaps.add(stepper->pair_statistics(), a);
+        overlaps.add(stepper->pair_statistics(), radii);
         rate = moved / dt;
         dt_min = std::min(dt_min, dt);
         dt_max = std::max(dt_max, dt);
@@ -353,7 +360,7 @@ Json run_squeeze_scene(const Case& c, const RunContext& context) {
                         {"dt_min", dt_min},
                         {"steps_retaken", retaken}};
   result["min_gap"] = finite_or_null(overlaps.min_gap());
-  result["overlaps"] = overlaps.to_json(a);
+  result["overlaps"] = overlaps.to_json(radii);
   result["solver"] = solver.to_json();
   result["wall_seconds"] = std::chrono::duration<double>(Clock::now() - run_start).count();
   result["cpu_seconds"] = process_cpu_seconds() - cpu_start;

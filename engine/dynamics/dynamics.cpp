@@ -86,6 +86,10 @@ std::string format_number(double value, int precision = 4) {
   return out.str();
 }
 
+// Culling by a law's affine reach keeps pairs up to this relative margin beyond it: the law's own
+// cutoff (rounded differently) decides.
+constexpr double reach_margin = 1e-12;
+
 // What an evaluation records besides the forces; each level includes the one before.
 enum class Measure { nothing, statistics, stress };
 
@@ -124,7 +128,12 @@ class DynamicsImpl final : public Dynamics::Impl {
     for (std::size_t i = 0; i < n; ++i) box_.wrap(state_.positions[i], state_.images[i], state_.lees_edwards_shift[i]);
     strain_rate_ = Mat3::Zero();
     strain_rate_(0, 1) = strain_rate_(1, 0) = 0.5 * box_.shear_rate();
-    for (const auto& law : direct_) direct_cutoff_.push_back(law->cutoff(largest_radius_, largest_radius_));
+    for (const auto& law : direct_) {
+      direct_cutoff_.push_back(law->cutoff(largest_radius_, largest_radius_));
+      direct_reach_.push_back(law->reach());
+      pair_reach_.push_back(law->reach());
+    }
+    if (lubrication_) pair_reach_.push_back({.per_contact_distance = 1.0, .beyond_contact = c.model.h_cut});
     range_squared_ = interaction_range() * interaction_range();
   }
 
@@ -237,25 +246,12 @@ class DynamicsImpl final : public Dynamics::Impl {
     return out;
   }
 
-  // Mixed radii: every law must have a two-radius form, and no active coefficient may be <= 0 at the
-  // outer cutoff for any pair (physics.md 4); the extreme pairs bound it (docs/polydispersity-laws.md).
+  // Mixed radii: every law must have a two-radius form.
   void check_mixed_radii() const {
     if (!lubrication_) return;
     if (const auto refusal = lubrication_->mixed_radii_refusal()) throw CaseError(refusal->path, refusal->reason);
-    const double h_cut = case_.model.h_cut;
-    if (!std::isfinite(h_cut)) return;  // the squeeze scene checks its own initial gap
-    const double smallest = *std::min_element(radii_.begin(), radii_.end());
-    for (const auto& [a_1, a_2] : {std::pair{smallest, smallest}, std::pair{smallest, largest_radius_},
-                                   std::pair{largest_radius_, largest_radius_}}) {
-      const double gap = floored_gap(a_1 + a_2 + h_cut, a_1, a_2, case_.model.h_min, case_.model.gap_floor);
-      const LubricationCoefficients k = lubrication_->coefficients(PairGeometry{a_1 + a_2 + h_cut, gap, a_1, a_2});
-      const bool rotation = Dof == 6 && lubrication_->couples_rotation();
-      if (k.squeeze > 0 && (!rotation || (k.slide > 0 && k.pump > 0))) continue;
-      throw CaseError("model.h_cut", "must be below the gap at which the " + lubrication_->name() +
-                                         " coefficients of the pair of radii " + format_number(a_1) + " and " +
-                                         format_number(a_2) + " turn <= 0 (got " + format_number(h_cut) + ")");
-    }
   }
+
 
   static void wrap_copy(Positions& x, const LeesEdwardsBox& box) {
     Eigen::Vector3i image;
@@ -340,7 +336,8 @@ class DynamicsImpl final : public Dynamics::Impl {
     for (const PairIndex& p : neighbours_.pairs()) {
       const Vec3 r = box.minimum_image(x[p.j] - x[p.i]);
       const double distance_squared = r.squaredNorm();
-      if (distance_squared > range_squared_) {  // in the list's skin: only a candidate for the closest pair
+      if (distance_squared > range_squared_ || (!monodisperse_ && beyond_pair_reach(p, distance_squared))) {
+        // In the list's skin (or beyond this pair's own reach): only a candidate for the closest pair.
         if (measure != Measure::nothing) record_closest(p, distance_squared);
         continue;
       }
@@ -376,10 +373,20 @@ class DynamicsImpl final : public Dynamics::Impl {
 
   double reference_stresslet() const { return far_field_.empty() ? 0.0 : far_field_.front().stresslet; }
 
+  // With mixed radii a pair of small particles can lie beyond its own near-field validity inside
+  // h_cut (physics.md 4 refuses such an h_cut at equal radii): each coefficient that would be <= 0 is
+  // zero there, leaving the pair to the far field (docs/polydispersity-laws.md).
   LubricationCoefficients coefficients_of(const LubricatedPair& pair) const {
     const double a_1 = radii_[pair.i], a_2 = radii_[pair.j];
     const double gap = floored_gap(pair.distance, a_1, a_2, case_.model.h_min, case_.model.gap_floor);
-    return lubrication_->coefficients(PairGeometry{pair.distance, gap, a_1, a_2});
+    LubricationCoefficients k = lubrication_->coefficients(PairGeometry{pair.distance, gap, a_1, a_2});
+    if (!monodisperse_) {
+      k.squeeze = std::max(k.squeeze, 0.0);
+      k.slide = std::max(k.slide, 0.0);
+      k.pump = std::max(k.pump, 0.0);
+      k.twist = std::max(k.twist, 0.0);
+    }
+    return k;
   }
 
   PairResistanceBlocks<Dof> resistance_of(const LubricatedPair& pair) const {
@@ -435,6 +442,17 @@ class DynamicsImpl final : public Dynamics::Impl {
     }
   }
 
+  // Mixed radii: the list reaches the largest pair, most pairs are smaller. No law acts beyond the
+  // largest of the laws' affine reaches at this pair's contact distance (nor the overlap rule, which
+  // needs only pairs below contact).
+  bool beyond_pair_reach(const PairIndex& p, double distance_squared) const {
+    const double contact = contact_distance(p);
+    double reach = contact;
+    for (const DirectForceLaw::Reach& k : pair_reach_) reach = std::max(reach, k.at(contact));
+    reach *= 1 + reach_margin;  // a cull: each law still applies its own cutoff
+    return distance_squared > reach * reach;
+  }
+
   // All laws' forces on the pair, summed along n before the one load update per pair (the LJ range
   // gives bubbles about 27 pairs per particle).
   void apply_direct_forces(const PairIndex& p, const Vec3& r, double distance, Vector& load, Measure measure) {
@@ -443,7 +461,7 @@ class DynamicsImpl final : public Dynamics::Impl {
     double magnitude_sum = 0;
     const double a_1 = radii_[p.i], a_2 = radii_[p.j];
     for (std::size_t k = 0; k < direct_.size(); ++k) {
-      if (distance >= direct_cutoff_[k]) continue;  // the largest pair's cutoff; the law checks its own
+      if (distance >= (monodisperse_ ? direct_cutoff_[k] : direct_reach_[k].at(a_1 + a_2) * (1 + reach_margin))) continue;
       const double magnitude = direct_[k]->normal_force(distance, a_1, a_2);
       magnitude_sum += magnitude;
       if (measure == Measure::stress) direct_virial_[k] += r * (-magnitude * n).transpose();
@@ -652,6 +670,8 @@ class DynamicsImpl final : public Dynamics::Impl {
   std::unique_ptr<LubricationModel> lubrication_;
   std::vector<std::unique_ptr<DirectForceLaw>> direct_;
   std::vector<double> direct_cutoff_;  // per law, read once per pair
+  std::vector<DirectForceLaw::Reach> direct_reach_;  // per law: its cutoff at a pair's contact distance
+  std::vector<DirectForceLaw::Reach> pair_reach_;    // every law's and the lubrication's (mixed radii)
   double range_squared_ = 0;           // beyond it no force acts: the pair is only in the list's skin
   double closest_squared_ = INFINITY;  // this evaluation's closest pair, squared
   double closest_ratio_squared_ = INFINITY;  // its smallest (r / (a_i + a_j))^2, mixed radii

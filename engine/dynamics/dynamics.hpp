@@ -53,10 +53,10 @@ struct DynamicsState {
 class Dynamics {
  public:
   // `radii`: one per particle, or empty for all particles.radius (the reference radius a). Mixed radii
-  // take each pair's two-radius laws, each particle's own far field and volume
-  // (docs/polydispersity-laws.md); a model without a two-radius form is refused (CaseError naming its
-  // key), as is an h_cut at which a pair's coefficient turns <= 0. A wrong count or a radius <= 0 is
-  // std::invalid_argument.
+  // take each pair's two-radius laws (a coefficient that would be <= 0 for a pair beyond its own
+  // validity is zero), each particle's own far field, volume and mass (docs/polydispersity-laws.md);
+  // a model without a two-radius form is refused (CaseError naming its key). A wrong count or a
+  // radius <= 0 is std::invalid_argument.
   Dynamics(const Case& c, const LeesEdwardsBox& box, Positions positions, std::vector<double> radii = {});
   ~Dynamics();
   Dynamics(Dynamics&&) noexcept;

@@ -18,8 +18,15 @@ class DirectForceLaw {
   // Magnitude along n at centre distance r; > 0 pushes the pair apart.
   virtual double normal_force(double r, double radius_1, double radius_2) const = 0;
   virtual double energy(double r, double radius_1, double radius_2) const = 0;
-  // Centre distance beyond which the force is zero (grows with a_1 + a_2).
+  // Centre distance beyond which the force is zero. Every law's is affine in the contact distance,
+  // cutoff = per_contact_distance (a_1 + a_2) + beyond_contact, which reach() states (the engine
+  // culls pairs with it before evaluating any law).
   virtual double cutoff(double radius_1, double radius_2) const = 0;
+  struct Reach {
+    double per_contact_distance = 0, beyond_contact = 0;
+    double at(double contact_distance) const { return per_contact_distance * contact_distance + beyond_contact; }
+  };
+  virtual Reach reach() const = 0;
   // Whether the pair sits at a cap of the law (the elastic deflection cap); counted by the engine.
   virtual bool at_cap(double /*r*/, double /*radius_1*/, double /*radius_2*/) const { return false; }
   // The JSON/eta_r_parts name: lj | elastic | repulsion.

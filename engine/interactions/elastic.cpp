@@ -38,6 +38,7 @@ class ElasticDeflection final : public DirectForceLaw {
     return signed_modulus_ * (primitive(q, deflection(q, r)) - q.onset_primitive);
   }
   double cutoff(double radius_1, double radius_2) const override { return pair_of(radius_1, radius_2).onset; }
+  Reach reach() const override { return {.per_contact_distance = 1.0, .beyond_contact = overlap_onset_ ? 0.0 : h_min_}; }
   bool at_cap(double r, double radius_1, double radius_2) const override {
     const Pair q = pair_of(radius_1, radius_2);
     return r < q.onset && deflection(q, r) >= delta_max_;

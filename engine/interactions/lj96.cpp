@@ -32,6 +32,7 @@ class LennardJones96 final : public DirectForceLaw {
     return four_epsilon_ * (s6 * s3 - s6);
   }
   double cutoff(double radius_1, double radius_2) const override { return cutoff_ * pair_scale(radius_1, radius_2); }
+  Reach reach() const override { return {.per_contact_distance = cutoff_ / (2.0 * reference_radius())}; }
   std::string name() const override { return "lj"; }
 
  private:

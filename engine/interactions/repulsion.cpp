@@ -28,6 +28,7 @@ class ContactRepulsion final : public DirectForceLaw {
     return strength_ / kappa_ * std::exp(-kappa_ * (r - contact));
   }
   double cutoff(double radius_1, double radius_2) const override { return radius_1 + radius_2 + range_; }
+  Reach reach() const override { return {.per_contact_distance = 1.0, .beyond_contact = range_}; }
   std::string name() const override { return "repulsion"; }
 
  private:

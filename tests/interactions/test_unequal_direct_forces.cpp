@@ -43,6 +43,9 @@ void expect_swap_symmetric_and_reducing(const DirectForceLaw& law, const std::ve
     EXPECT_EQ(law.energy(r, a, a), law.energy(r)) << law.name();
   }
   EXPECT_EQ(law.cutoff(a, a), law.cutoff());
+  // The reach the engine culls pairs with is the cutoff, affine in a_1 + a_2.
+  for (const auto& [b_1, b_2] : {std::pair{a_1, a_2}, std::pair{a, a}, std::pair{0.2, 0.25}})
+    EXPECT_NEAR(law.reach().at(b_1 + b_2), law.cutoff(b_1, b_2), 1e-14 * law.cutoff(b_1, b_2)) << law.name();
 }
 
 TEST(UnequalLennardJones96, SigmaAndCutoffScaleWithThePairsMeanDiameter) {

@@ -288,21 +288,31 @@ TEST(MixedRadii, PublishedSpheresAreRefusedNamingTheKey) {
   EXPECT_NO_THROW(Dynamics(c, box_of(c), x, std::vector<double>(x.size(), 0.5)));
 }
 
-// Bubble `exact` with the rigid far field turns negative beyond h = a* exp(C(beta) - 3): an h_cut
-// fine for the reference pair is refused when a small pair of the mixture cannot take it.
-TEST(MixedRadii, AnOuterCutoffBeyondASmallPairsValidityIsRefused) {
-  const Positions x{Vec3(1, 1, 1), Vec3(4, 4, 4), Vec3(1, 4, 7)};
-  Json j = small_case("bubble", 0.6, x, 9.0);
-  j["model"]["elastic"] = nullptr;
-  j["model"]["far_field"] = "rigid";
-  j["model"]["h_cut"] = 0.3;  // the reference pair's limit is 0.632 x 0.6 = 0.38
-  const Case c = load_case(j);
-  EXPECT_NO_THROW(Dynamics(c, box_of(c), x, {0.6, 0.6, 0.6}));
-  try {
-    Dynamics d(c, box_of(c), x, {0.3, 0.6, 0.9});  // the (0.3, 0.3) pair's limit is 0.19
-    FAIL() << "h_cut 0.3 accepted for a pair of radius 0.3";
-  } catch (const CaseError& e) {
-    EXPECT_EQ(e.path(), "model.h_cut");
-    EXPECT_NE(std::string(e.what()).find("0.3 and 0.3"), std::string::npos) << e.what();
+// Bubble `exact` with the rigid far field turns negative beyond h = a* exp(C(beta) - 3): inside an
+// h_cut that suits the reference pair, a small pair of the mixture beyond its own limit keeps no
+// squeeze (its coefficient is zero, not negative) and feels only the far field; a pair inside its
+// limit is lubricated.
+TEST(MixedRadii, APairBeyondItsOwnValidityInsideTheCutoffIsLeftToTheFarField) {
+  const double gap = 0.25;  // the (0.3, 0.3) pair's limit is 0.19, the (0.9, 0.9) pair's 0.57
+  for (const double b : {0.3, 0.9}) {
+    const Positions x{Vec3(1, 1, 1), Vec3(1 + 2 * b + gap, 1, 1), Vec3(5, 5, 5)};
+    Json j = small_case("bubble", 0.6, x, 9.0);
+    j["model"]["elastic"] = nullptr;
+    j["model"]["far_field"] = "rigid";
+    j["model"]["h_cut"] = 0.3;  // the reference pair's limit is 0.632 x 0.6 = 0.38
+    const Case c = load_case(j);
+    Dynamics d(c, box_of(c), x, {b, b, 0.3 + b});
+    const double f = 0.4;
+    d.set_external_forces({Vec3(f, 0, 0), Vec3(-f, 0, 0), Vec3::Zero()});
+    d.step(false);
+    const double approach = (d.velocities()[0] - d.velocities()[1]).x();
+    double volume = 0;
+    for (const double a : {b, b, 0.3 + b}) volume += sphere_volume(a);
+    const double drag = far_field_coefficients("rigid", b, c.flow.viscosity, volume / d.box().volume()).drag;
+    if (b < 0.5) {
+      EXPECT_NEAR(approach, 2 * f / drag, 1e-9 * approach) << "beyond its limit: the far field alone";
+    } else {
+      EXPECT_LT(approach, 0.9 * 2 * f / drag) << "inside its limit: lubricated";
+    }
   }
 }

@@ -17,21 +17,15 @@ namespace {
 class SphereFull final : public LubricationModel {
  public:
   SphereFull(double radius, double viscosity)
-      : LubricationModel(radius),
-        inv_radius_(1.0 / radius),
-        squeeze_scale_(6.0 * pi * viscosity * radius),
-        slide_scale_(pi * viscosity * radius),
-        pump_scale_(8.0 * pi * viscosity * radius * radius * radius),
-        six_pi_mu_(6.0 * pi * viscosity),
-        pi_mu_(pi * viscosity) {}
+      : LubricationModel(radius), k_(radius, viscosity) {}
 
   LubricationCoefficients coefficients(const PairGeometry& pair) const override {
     if (!at_reference_radius(pair)) return unequal(pair);
-    const double xi = pair.gap * inv_radius_;
+    const double xi = pair.gap * k_.inv_radius;
     const double L = -std::log(xi);
-    return {.squeeze = squeeze_scale_ * three_term_squeeze_factor(xi, L),
-            .slide = slide_scale_ * L,
-            .pump = pump_scale_ * ((3.0 / 40.0) * L + (63.0 / 1000.0) * xi * L),
+    return {.squeeze = k_.squeeze * three_term_squeeze_factor(xi, L),
+            .slide = k_.slide * L,
+            .pump = k_.pump * ((3.0 / 40.0) * L + (63.0 / 1000.0) * xi * L),
             .twist = 0.0,
             .lever = 0.5 * pair.r};
   }
@@ -43,15 +37,15 @@ class SphereFull final : public LubricationModel {
     const JeffreyOnishiPair jo(pair.radius_1, pair.radius_2);
     const double xi = jo.xi(pair.gap);
     const double L = -std::log(xi);
-    return {.squeeze = six_pi_mu_ * (jo.squeeze_singular(xi) + jo.squeeze_log(L) + jo.squeeze_xi_log(xi, L)),
-            .slide = six_pi_mu_ * (jo.slide_log(L) + jo.slide_xi_log(xi, L)),
-            .pump = pi_mu_ * (jo.pump_log(L) + jo.pump_xi_log(xi, L)),
+    return {.squeeze = k_.six_pi_mu * (jo.squeeze_singular(xi) + jo.squeeze_log(L) + jo.squeeze_xi_log(xi, L)),
+            .slide = k_.six_pi_mu * (jo.slide_log(L) + jo.slide_xi_log(xi, L)),
+            .pump = k_.pi_mu * (jo.pump_log(L) + jo.pump_xi_log(xi, L)),
             .twist = 0.0,
             .lever = 0.5 * pair.r,
             .lever_split = jo.lever_split(pair.r, pair.gap, pair.radius_1, pair.radius_2)};
   }
 
-  double inv_radius_, squeeze_scale_, slide_scale_, pump_scale_, six_pi_mu_, pi_mu_;
+  SphereScales k_;
 };
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "engine/case/case.hpp"
 #include "engine/interactions/jeffrey_onishi.hpp"
 #include "engine/interactions/lubrication.hpp"
+#include "engine/interactions/sphere_squeeze.hpp"
 
 namespace froth {
 namespace {
@@ -17,24 +18,17 @@ namespace {
 class SphereLammps final : public LubricationModel {
  public:
   SphereLammps(double radius, double viscosity)
-      : LubricationModel(radius),
-        radius_(radius),
-        inv_radius_(1.0 / radius),
-        squeeze_scale_(6.0 * pi * viscosity * radius),
-        slide_scale_(pi * viscosity * radius),
-        pump_scale_(8.0 * pi * viscosity * radius * radius * radius),
-        six_pi_mu_(6.0 * pi * viscosity),
-        pi_mu_(pi * viscosity) {}
+      : LubricationModel(radius), k_(radius, viscosity) {}
 
   LubricationCoefficients coefficients(const PairGeometry& pair) const override {
     if (!at_reference_radius(pair)) return unequal(pair);
-    const double xi = pair.gap * inv_radius_;
+    const double xi = pair.gap * k_.inv_radius;
     const double L = -std::log(xi);
-    return {.squeeze = squeeze_scale_ * (0.25 / xi + (9.0 / 40.0) * L),
-            .slide = slide_scale_ * L,
-            .pump = pump_scale_ * (3.0 / 160.0) * L,
+    return {.squeeze = k_.squeeze * (0.25 / xi + (9.0 / 40.0) * L),
+            .slide = k_.slide * L,
+            .pump = k_.pump * (3.0 / 160.0) * L,
             .twist = 0.0,
-            .lever = radius_};
+            .lever = k_.radius};
   }
   bool couples_rotation() const override { return true; }
   std::string name() const override { return "lammps"; }
@@ -44,15 +38,15 @@ class SphereLammps final : public LubricationModel {
     const JeffreyOnishiPair jo(pair.radius_1, pair.radius_2);
     const double xi = jo.xi(pair.gap);
     const double L = -std::log(xi);
-    return {.squeeze = six_pi_mu_ * (jo.squeeze_singular(xi) + jo.squeeze_log(L)),
-            .slide = six_pi_mu_ * jo.slide_log(L),
-            .pump = 0.25 * pi_mu_ * jo.pump_log(L),
+    return {.squeeze = k_.six_pi_mu * (jo.squeeze_singular(xi) + jo.squeeze_log(L)),
+            .slide = k_.six_pi_mu * jo.slide_log(L),
+            .pump = 0.25 * k_.pi_mu * jo.pump_log(L),
             .twist = 0.0,
             .lever = 0.5 * (pair.radius_1 + pair.radius_2),
             .lever_split = 0.5 * (pair.radius_1 - pair.radius_2)};
   }
 
-  double radius_, inv_radius_, squeeze_scale_, slide_scale_, pump_scale_, six_pi_mu_, pi_mu_;
+  SphereScales k_;
 };
 
 }  // namespace

@@ -16,24 +16,19 @@ namespace {
 class SpherePublished final : public LubricationModel {
  public:
   SpherePublished(double radius, double viscosity)
-      : LubricationModel(radius),
-        radius_(radius),
-        inv_radius_(1.0 / radius),
-        squeeze_scale_(6.0 * pi * viscosity * radius),
-        slide_scale_(pi * viscosity * radius),
-        pump_scale_(8.0 * pi * viscosity * radius * radius * radius) {}
+      : LubricationModel(radius), k_(radius, viscosity) {}
 
   LubricationCoefficients coefficients(const PairGeometry& pair) const override {
     if (!at_reference_radius(pair))
       throw std::logic_error("sphere lubrication published evaluated at unequal radii (refused at set-up)");
-    const double xi = pair.gap * inv_radius_;
+    const double xi = pair.gap * k_.inv_radius;
     const double L = -std::log(xi);
     const double half_r = 0.5 * pair.r;
-    return {.squeeze = squeeze_scale_ * three_term_squeeze_factor(xi, L),
-            .slide = slide_scale_ * L * half_r * half_r,
-            .pump = pump_scale_ * ((3.0 / 160.0) * L + (63.0 / 4000.0) * xi * L),
+    return {.squeeze = k_.squeeze * three_term_squeeze_factor(xi, L),
+            .slide = k_.slide * L * half_r * half_r,
+            .pump = k_.pump * ((3.0 / 160.0) * L + (63.0 / 4000.0) * xi * L),
             .twist = 0.0,
-            .lever = radius_};
+            .lever = k_.radius};
   }
   bool couples_rotation() const override { return true; }
   std::string name() const override { return "published"; }
@@ -44,7 +39,7 @@ class SpherePublished final : public LubricationModel {
   }
 
  private:
-  double radius_, inv_radius_, squeeze_scale_, slide_scale_, pump_scale_;
+  SphereScales k_;
 };
 
 }  // namespace

@@ -8,13 +8,19 @@
 
 #include "engine/dynamics/pair_resistance.hpp"
 #include "tests/interactions/interaction_fixtures.hpp"
+#include "tests/interactions/pair_test_helpers.hpp"
 
 namespace froth {
 namespace {
 
 using testing::bubble_case;
+using testing::random_strain_rate;
+using testing::random_unit;
+using testing::random_vector;
+using testing::rigid_motion;
 using testing::sphere_case;
-using Vec12 = Eigen::Matrix<double, 12, 1>;
+using testing::split;
+using testing::Vec12;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 
 const double a = 1.3, mu = 2.5, gdot = 0.7;
@@ -23,26 +29,6 @@ Mat3 shear_strain_rate() {
   Mat3 e = Mat3::Zero();
   e(0, 1) = e(1, 0) = gdot / 2;
   return e;
-}
-
-Mat3 random_strain_rate(std::mt19937& rng) {
-  std::normal_distribution<double> g;
-  Mat3 m;
-  for (int i = 0; i < 9; ++i) m(i) = g(rng);
-  return (m + m.transpose()) / 2;
-}
-
-Vec3 random_unit(std::mt19937& rng) {
-  std::normal_distribution<double> g;
-  return Vec3(g(rng), g(rng), g(rng)).normalized();
-}
-
-template <int Rows>
-Eigen::Matrix<double, Rows, 1> random_vector(std::mt19937& rng) {
-  std::normal_distribution<double> g;
-  Eigen::Matrix<double, Rows, 1> v;
-  for (int i = 0; i < Rows; ++i) v(i) = g(rng);
-  return v;
 }
 
 // Sphere coefficients of one model at gap xi a, all four terms switched on (twist too, which no
@@ -164,14 +150,6 @@ TEST(PairResistance, SymmetricPositiveSemiDefinite) {
   EXPECT_GE(eig.eigenvalues().minCoeff(), -1e-12 * eig.eigenvalues().maxCoeff());
 }
 
-struct Generalised {
-  Vec3 f1, t1, f2, t2;
-};
-
-Generalised split(const Vec12& v) {
-  return {v.segment<3>(0), v.segment<3>(3), v.segment<3>(6), v.segment<3>(9)};
-}
-
 TEST(PairResistance, NewtonsThirdLawAndAngularMomentumBalance) {
   std::mt19937 rng(14);
   for (const auto& model : sphere_models) {
@@ -207,13 +185,6 @@ TEST(PairResistance, SlideTorqueIsLeverTimesNormalCrossForce) {
     EXPECT_LT((g.t1 - c.lever * n.cross(g.f1)).norm(), 1e-12 * c.lever * g.f1.norm()) << model;
     EXPECT_LT((g.t2 - c.lever * n.cross(g.f1)).norm(), 1e-12 * c.lever * g.f1.norm()) << model;
   }
-}
-
-// Full velocities of a rigid motion of the pair: translation v plus rotation w about the origin.
-Vec12 rigid_motion(const Vec3& x1, const Vec3& x2, const Vec3& v, const Vec3& w) {
-  Vec12 x;
-  x << v + w.cross(x1), w, v + w.cross(x2), w;
-  return x;
 }
 
 TEST(PairResistance, RigidTranslationDissipatesNothingForAnyModel) {

@@ -13,43 +13,28 @@
 
 #include "engine/dynamics/pair_resistance.hpp"
 #include "tests/interactions/interaction_fixtures.hpp"
+#include "tests/interactions/pair_test_helpers.hpp"
 
 namespace froth {
 namespace {
 
 using testing::bubble_case;
+using testing::random_strain_rate;
+using testing::random_unit;
+using testing::random_vector;
+using testing::rigid_motion;
 using testing::sphere_case;
-using Vec12 = Eigen::Matrix<double, 12, 1>;
+using testing::Vec12;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Mat12 = Eigen::Matrix<double, 12, 12>;
 
 const double a_ref = 1.3, mu = 2.5, gdot = 0.7;
 const double a_small = 0.8, a_large = 2.1;  // ratio 2.625, neither at the reference radius
 
-Mat3 random_strain_rate(std::mt19937& rng) {
-  std::normal_distribution<double> g;
-  Mat3 m;
-  for (int i = 0; i < 9; ++i) m(i) = g(rng);
-  return (m + m.transpose()) / 2;
-}
-
 Mat3 shear_strain_rate() {
   Mat3 e = Mat3::Zero();
   e(0, 1) = e(1, 0) = gdot / 2;
   return e;
-}
-
-Vec3 random_unit(std::mt19937& rng) {
-  std::normal_distribution<double> g;
-  return Vec3(g(rng), g(rng), g(rng)).normalized();
-}
-
-template <int Rows>
-Eigen::Matrix<double, Rows, 1> random_vector(std::mt19937& rng) {
-  std::normal_distribution<double> g;
-  Eigen::Matrix<double, Rows, 1> v;
-  for (int i = 0; i < Rows; ++i) v(i) = g(rng);
-  return v;
 }
 
 PairGeometry pair_at(double a_1, double a_2, double xi) {
@@ -130,12 +115,6 @@ TEST(UnequalPairResistance, SymmetricPositiveSemiDefinite) {
   }
 }
 
-struct Generalised {
-  Vec3 f1, t1, f2, t2;
-};
-
-Generalised parts(const Vec12& v) { return {v.segment<3>(0), v.segment<3>(3), v.segment<3>(6), v.segment<3>(9)}; }
-
 // F1 + F2 = 0; the pair's torque about a fixed point: T1 + T2 + (r n) x F2 = (l_1 + l_2 - r) n x F1,
 // zero for the midpoint (Jeffrey-Onishi) levers, not for the contact points.
 TEST(UnequalPairResistance, NewtonsThirdLawAndThePairTorques) {
@@ -146,7 +125,7 @@ TEST(UnequalPairResistance, NewtonsThirdLawAndThePairTorques) {
       const double r = pair_at(a_small, a_large, xi).r;
       const Vec3 n = random_unit(rng);
       const auto pr = pair_resistance<6>(c, n, random_strain_rate(rng));
-      const auto g = parts(pr.drive - pr.matrix * random_vector<12>(rng));
+      const auto g = testing::split(pr.drive - pr.matrix * random_vector<12>(rng));
       const double scale = g.f1.norm() * r + g.t1.norm() + g.t2.norm();
       EXPECT_LT((g.f1 + g.f2).norm(), 1e-12 * g.f1.norm()) << model;
       const Vec3 imbalance = g.t1 + g.t2 + (r * n).cross(g.f2);
@@ -168,17 +147,11 @@ TEST(UnequalPairResistance, SlideTorqueOfEachSphereIsItsOwnLever) {
     c.squeeze = c.pump = c.twist = 0;
     const Vec3 n = random_unit(rng);
     const auto pr = pair_resistance<6>(c, n, random_strain_rate(rng));
-    const auto g = parts(pr.drive - pr.matrix * random_vector<12>(rng));
+    const auto g = testing::split(pr.drive - pr.matrix * random_vector<12>(rng));
     EXPECT_LT((g.t1 - c.lever_1() * n.cross(g.f1)).norm(), 1e-12 * c.lever * g.f1.norm()) << model;
     EXPECT_LT((g.t2 - c.lever_2() * n.cross(g.f1)).norm(), 1e-12 * c.lever * g.f1.norm()) << model;
     EXPECT_GT(std::abs(c.lever_1() - c.lever_2()), 0.1 * c.lever) << model;
   }
-}
-
-Vec12 rigid_motion(const Vec3& x1, const Vec3& x2, const Vec3& v, const Vec3& w) {
-  Vec12 x;
-  x << v + w.cross(x1), w, v + w.cross(x2), w;
-  return x;
 }
 
 // A rigid rotation of a pair of unequal spheres about any point produces no force or torque with the

@@ -4,11 +4,10 @@
 // of the exact R_rel, within that asymptote's stated accuracy (low by under 0.3 h/a1 for h <= 0.1 a1);
 // and a Dynamics of the two bubbles pushed together approaches at f / R_rel.
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include "engine/interactions/far_field.hpp"
 #include "engine/interactions/lubrication.hpp"
+#include "tests/common/unequal_bubble_table.hpp"
 #include "tests/physics/shear_fixtures.hpp"
 
 using namespace froth;
@@ -16,33 +15,7 @@ using namespace froth::testing;
 
 namespace {
 
-struct ExactRow {
-  double beta, h_over_a1, bubble_r_rel;  // R_rel / (pi mu a1), isolated drags included
-};
-
-std::vector<ExactRow> exact_table() {
-  const std::string path = std::string(FROTH_SOURCE_DIR) + "/tests/reference/data/two_bubble_unequal_squeeze.csv";
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + " is missing");
-  std::vector<ExactRow> rows;
-  std::string line;
-  bool header = true;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    if (header) {
-      header = false;
-      if (line.rfind("beta,h_over_a1,bubble_R_rel", 0) != 0) throw std::runtime_error("unexpected header " + line);
-      continue;
-    }
-    std::stringstream fields(line);
-    std::string beta, h, r_rel;
-    std::getline(fields, beta, ',');
-    std::getline(fields, h, ',');
-    std::getline(fields, r_rel, ',');
-    rows.push_back({std::stod(beta), std::stod(h), std::stod(r_rel)});
-  }
-  return rows;
-}
+using ExactRow = UnequalBubbleRow;
 
 const double mu = 1.7, a_1 = 0.35;  // a != 1/2, mu != 1; the table is per pi mu a1
 
@@ -62,7 +35,7 @@ Case bubble_pair_case(const std::string& far_field) {
 }  // namespace
 
 TEST(UnequalBubbleSqueeze, PairPlusDragsInSeriesIsTheExactResistanceWithinTheAsymptotesAccuracy) {
-  const std::vector<ExactRow> rows = exact_table();
+  const std::vector<ExactRow> rows = unequal_bubble_table();
   ASSERT_GE(rows.size(), 51u);
   int checked = 0;
   for (const std::string far_field : {"bubble", "rigid", "none"}) {
@@ -88,7 +61,7 @@ TEST(UnequalBubbleSqueeze, PairPlusDragsInSeriesIsTheExactResistanceWithinTheAsy
 // The engine's step: two bubbles of radii a1 and beta a1 in an open box with the `bubble` far field,
 // pushed together by +-f, approach at f / R_rel (R_rel = a_sq + R*, the FLD matching).
 TEST(UnequalBubbleSqueeze, TwoBubblesPushedTogetherApproachAtTheExactRate) {
-  const std::vector<ExactRow> rows = exact_table();
+  const std::vector<ExactRow> rows = unequal_bubble_table();
   const double f = 0.8;
   int checked = 0;
   for (const ExactRow& row : rows) {

@@ -5,6 +5,7 @@
 
 #include "engine/core/vec.hpp"
 #include "engine/scenes/scene.hpp"
+#include "tests/scenes/squeeze_fixtures.hpp"
 
 using namespace froth;
 
@@ -15,20 +16,10 @@ constexpr double mu = 1.3;
 constexpr double f = 0.7;
 constexpr double gamma_e = 0.57721566490153286;
 
-Json squeeze_case(const std::string& kind, Json model, Json scene_params) {
-  return {{"scene", "squeeze"},
-          {"particles", {{"kind", kind}, {"radius", a}}},
-          {"model", std::move(model)},
-          {"flow", {{"viscosity", mu}}},
-          // Larger than the gaps allow: the scene's adaptive step has to cut it.
-          {"run", {{"dt", 0.05}}},
-          {"scene_params", std::move(scene_params)}};
-}
+using froth::testing::run_squeeze;
 
-Json run_squeeze(const Json& user_case) {
-  const Json result = run_squeeze_scene(load_case(user_case), RunContext{});
-  EXPECT_EQ(result["status"], "ok") << result["reason"];
-  return result;
+Json squeeze_case(const std::string& kind, Json model, Json scene_params) {
+  return froth::testing::squeeze_case_json({{"kind", kind}, {"radius", a}}, std::move(model), mu, std::move(scene_params));
 }
 
 // Antiderivative of the three-term sphere a_sq of physics.md 4 (I' = a_sq).

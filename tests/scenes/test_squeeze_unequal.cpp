@@ -4,15 +4,15 @@
 // (tests/reference/data/two_bubble_unequal_squeeze.csv) within its stated accuracy; unequal rigid
 // spheres follow the Jeffrey-Onishi lubrication time; the refusals name their keys.
 #include <cmath>
-#include <fstream>
 #include <map>
-#include <sstream>
 
 #include <gtest/gtest.h>
 
 #include "engine/core/vec.hpp"
 #include "engine/interactions/bubble_squeeze.hpp"
 #include "engine/scenes/scene.hpp"
+#include "tests/common/unequal_bubble_table.hpp"
+#include "tests/scenes/squeeze_fixtures.hpp"
 
 using namespace froth;
 
@@ -22,19 +22,10 @@ constexpr double a_1 = 0.3;
 constexpr double mu = 1.3;
 constexpr double f = 0.7;
 
-Json squeeze_case(const std::string& kind, double a_2, Json model, Json scene_params) {
-  return {{"scene", "squeeze"},
-          {"particles", {{"kind", kind}, {"radii", {a_1, a_2}}}},
-          {"model", std::move(model)},
-          {"flow", {{"viscosity", mu}}},
-          {"run", {{"dt", 0.05}}},
-          {"scene_params", std::move(scene_params)}};
-}
+using froth::testing::run_squeeze;
 
-Json run_squeeze(const Json& user_case) {
-  const Json result = run_squeeze_scene(load_case(user_case), RunContext{});
-  EXPECT_EQ(result["status"], "ok") << result["reason"];
-  return result;
+Json squeeze_case(const std::string& kind, double a_2, Json model, Json scene_params) {
+  return froth::testing::squeeze_case_json({{"kind", kind}, {"radii", {a_1, a_2}}}, std::move(model), mu, std::move(scene_params));
 }
 
 // t_c = (1/f) int_0^h0 R_rel dh for R_rel = 2 pi mu a* [ln(a*/h) + C(beta)].
@@ -45,25 +36,9 @@ double two_term_contact_time(double a_2, double h0) {
 
 // The exact table's R_rel / (pi mu a1) for one beta, by h/a1 (increasing).
 std::map<double, double> exact_r_rel(double beta) {
-  const std::string path = std::string(FROTH_SOURCE_DIR) + "/tests/reference/data/two_bubble_unequal_squeeze.csv";
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + " is missing");
   std::map<double, double> out;
-  std::string line;
-  bool header = true;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    if (header) {
-      header = false;
-      continue;
-    }
-    std::stringstream fields(line);
-    std::string b, h, r;
-    std::getline(fields, b, ',');
-    std::getline(fields, h, ',');
-    std::getline(fields, r, ',');
-    if (std::stod(b) == beta) out[std::stod(h)] = std::stod(r);
-  }
+  for (const auto& row : froth::testing::unequal_bubble_table())
+    if (row.beta == beta) out[row.h_over_a1] = row.bubble_r_rel;
   return out;
 }
 

@@ -62,5 +62,28 @@ TEST(FrothConfig, BadInputExitsTwoWithTheReasonAndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
+TEST(FrothConfig, TakesASizeDistributionAsParticlesRadiusDoes) {
+  const std::string out = output_path("ln.h5");
+  const Outcome outcome = froth_config(
+      "--phi 0.4 --count 200 --seed 2 --radius '{\"distribution\": \"lognormal\", \"mean\": 0.6, \"sd\": 0.12}' --out " + out);
+  ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+  EXPECT_NE(outcome.output.find("radii                mean 0."), std::string::npos) << outcome.output;
+  EXPECT_NE(outcome.output.find("min surface gap"), std::string::npos) << outcome.output;
+  const InitialConfiguration c = read_initial_configuration(out);
+  EXPECT_EQ(c.radius, 0.6);
+  ASSERT_EQ(c.radii.size(), 200u);
+  const RadiusStatistics s = radius_statistics(c.radii);
+  EXPECT_NE(outcome.output.find(std::to_string(s.max).substr(0, 6)), std::string::npos) << outcome.output;
+  std::filesystem::remove(out);
+  const Outcome spread = froth_config(
+      "--phi 0.4 --count 200 --radius '{\"distribution\": \"lognormal\", \"mean\": 0.6, \"sd\": 0.4}' --out " + out);
+  EXPECT_EQ(spread.exit_code, 2) << spread.output;
+  EXPECT_NE(spread.output.find("--radius.sd: must be <= 0.5 mean"), std::string::npos) << spread.output;
+  const Outcome garbage = froth_config("--phi 0.4 --count 200 --radius big --out " + out);
+  EXPECT_EQ(garbage.exit_code, 2) << garbage.output;
+  EXPECT_NE(garbage.output.find("--radius"), std::string::npos) << garbage.output;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 }  // namespace
 }  // namespace froth

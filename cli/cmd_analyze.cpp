@@ -55,8 +55,9 @@ int run_analyze(const AnalyzeOptions& options) {
     const std::size_t frames = trajectory_frame_count(path);
     if (frames == 0) throw std::invalid_argument("'" + path + "' holds no frames");
     const std::vector<std::size_t> indices = chosen_frames(options, frames);
-    std::printf("%s: %zu frames, analysing %zu (g_eta and q6 within 1.5 d; gr_peak_r in d)\n", path.c_str(), frames,
-                indices.size());
+    std::printf("%s: %zu frames, analysing %zu (g_eta and q6 within 1.5 (a_i + a_j), 1.5 d at equal radii; "
+                "gr_peak_r in d = 2 x the mean radius)\n",
+                path.c_str(), frames, indices.size());
     print_header();
     for (std::size_t index : indices) {
       const TrajectorySnapshot snapshot = read_trajectory_frame(path, index);
@@ -66,7 +67,7 @@ int run_analyze(const AnalyzeOptions& options) {
     }
   } catch (const std::exception& e) {
     // Everything up to here is about the input: a missing or foreign file, no frames, a box too
-    // small for the neighbour ranges, unequal radii.
+    // small for the neighbour ranges, radii missing.
     std::cerr << "froth analyze: " << e.what() << "\n";
     return exit_invalid_input;
   }
@@ -98,7 +99,9 @@ Command add_analyze_command(CLI::App& parent) {
       "Structure of the frames of a trajectory (physics.md 8): per frame the strain, the mean and\n"
       "spread over particles of the local correlation g(eta) of the paper's Eq. 6.1 (neighbours within\n"
       "1.5 d over the ideal-gas count), the mean Steinhardt q6 (FCC 0.5745), the ten Wolde-Frenkel\n"
-      "crystalline fraction, and the position (in d) and height of the first peak of g(r).\n"
+      "crystalline fraction, and the position (in d) and height of the first peak of g(r). With mixed\n"
+      "radii every neighbour range is 1.5 (a_i + a_j) and d is twice the mean radius\n"
+      "(docs/polydispersity.md).\n"
       "The box per frame is box/edges with the Lees-Edwards offset of /observables/lees_edwards_offset.\n"
       "Examples:\n"
       "  froth analyze runs/bubbles                 # the last frame of runs/bubbles/trajectory.h5md\n"

@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "engine/config/size_distribution.hpp"
 #include "engine/io/atomic_file.hpp"
 #include "engine/io/h5md.hpp"
 #include "engine/io/hdf5_util.hpp"
@@ -41,12 +42,20 @@ void require_periodic(hid_t file) {
     throw std::runtime_error("the trajectory's box is not periodic (a squeeze or push run?): no structure measures");
 }
 
-double monodisperse_diameter(hid_t file) {
-  const std::vector<double> radius = hdf5::read_whole<double>(file, "particles/all/radius", H5T_NATIVE_DOUBLE);
+std::vector<double> particle_radii(hid_t file) {
+  std::vector<double> radius = hdf5::read_whole<double>(file, "particles/all/radius", H5T_NATIVE_DOUBLE);
   if (radius.empty()) throw std::runtime_error("the trajectory has no particles/all/radius");
-  const auto [low, high] = std::minmax_element(radius.begin(), radius.end());
-  if (*high - *low > 1e-12 * *high) throw std::runtime_error("the structure measures need equal radii");
-  return 2 * *low;
+  for (double r : radius)
+    if (!(r > 0) || !std::isfinite(r)) throw std::runtime_error("particles/all/radius holds a radius that is not positive");
+  return radius;
+}
+
+// 2 a, a the number mean radius (the reference radius; the radius itself when they are equal).
+double reference_diameter(const std::vector<double>& radii) {
+  if (equal_radii(radii)) return 2 * radii.front();
+  double sum = 0;
+  for (double r : radii) sum += r;
+  return 2 * sum / static_cast<double>(radii.size());
 }
 
 double mean_of(const std::vector<double>& values) {
@@ -97,7 +106,8 @@ TrajectorySnapshot read_trajectory_frame(const std::string& path, std::size_t in
   require_periodic(file.id());
   TrajectorySnapshot snapshot;
   snapshot.index = index;
-  snapshot.diameter = monodisperse_diameter(file.id());
+  snapshot.radii = particle_radii(file.id());
+  snapshot.diameter = reference_diameter(snapshot.radii);
   const std::string position = position_path;
   snapshot.step = static_cast<std::int64_t>(hdf5::read_frame_values(file.id(), position + "/step", index).at(0));
   snapshot.time = hdf5::read_frame_values(file.id(), position + "/time", index).at(0);
@@ -114,6 +124,9 @@ TrajectorySnapshot read_trajectory_frame(const std::string& path, std::size_t in
   snapshot.positions.resize(flat.size() / 3);
   for (std::size_t i = 0; i < snapshot.positions.size(); ++i)
     snapshot.positions[i] = Vec3(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
+  if (snapshot.radii.size() != snapshot.positions.size())
+    throw std::runtime_error("particles/all/radius holds " + std::to_string(snapshot.radii.size()) + " radii for " +
+                             std::to_string(snapshot.positions.size()) + " particles");
   return snapshot;
 }
 
@@ -132,12 +145,16 @@ FrameStructure analyze_snapshot(const TrajectorySnapshot& snapshot) {
   s.step = snapshot.step;
   s.time = snapshot.time;
   s.strain = snapshot.strain;
-  s.g_eta = local_correlation(snapshot.positions, box, d);
+  // Neighbour ranges scale with each pair's radii (1.5 d at equal radii, where these are the
+  // one-diameter measures exactly).
+  const std::vector<double> radii = snapshot.radii.empty() ? std::vector<double>(snapshot.positions.size(), d / 2)
+                                                           : snapshot.radii;
+  s.g_eta = local_correlation(snapshot.positions, box, radii);
   s.g_eta_mean = mean_of(s.g_eta);
   s.g_eta_std = spread_of(s.g_eta, s.g_eta_mean);
-  s.q6 = steinhardt_q(snapshot.positions, box, d, 6);
+  s.q6 = steinhardt_q(snapshot.positions, box, radii, 6);
   s.q6_mean = mean_of(s.q6);
-  s.crystalline_fraction = crystallinity(snapshot.positions, box, d).fraction;
+  s.crystalline_fraction = crystallinity(snapshot.positions, box, radii).fraction;
   // g(r) out to 3 d in bins of d / 50, or to just below half the smallest edge in a small box.
   const double r_max = std::min(3 * d, 0.499 * snapshot.box_lengths.minCoeff());
   const int bins = std::max(1, static_cast<int>(std::lround(50 * r_max / d)));

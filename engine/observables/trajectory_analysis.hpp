@@ -23,11 +23,12 @@ struct TrajectorySnapshot {
   double strain = 0;
   double lees_edwards_offset = 0;
   Vec3 box_lengths{0, 0, 0};  // diagonal of box/edges
-  double diameter = 0;        // 2 x particles/all/radius (monodisperse only)
+  double diameter = 0;        // reference diameter 2a, a the number mean of particles/all/radius
+  std::vector<double> radii;  // particles/all/radius; empty: every particle has diameter / 2
   Positions positions;
 };
 // Throws std::out_of_range for an index past the last frame, std::runtime_error for a file without
-// a periodic box or with unequal radii.
+// a periodic box or radii.
 TrajectorySnapshot read_trajectory_frame(const std::string& path, std::size_t index);
 
 // The box the frame's positions live in: lengths from the edges and a strain chosen so that
@@ -39,14 +40,14 @@ struct FrameStructure {
   std::int64_t step = 0;
   double time = 0;
   double strain = 0;
-  double g_eta_mean = 0;  // mean of the per-particle Eq. 6.1 correlation within 1.5 d
+  double g_eta_mean = 0;  // mean of the per-particle Eq. 6.1 correlation within 1.5 (a_i + a_j)
   double g_eta_std = 0;   // its spread over particles (population standard deviation)
   double q6_mean = 0;
   double crystalline_fraction = 0;
   double gr_peak_r = 0;   // position of the highest bin of g(r), length units
   double gr_peak_g = 0;   // its height
   std::vector<double> q6;    // per particle
-  std::vector<double> g_eta; // per particle: the Eq. 6.1 correlation within 1.5 d (what snapshots colour by)
+  std::vector<double> g_eta; // per particle: the Eq. 6.1 correlation within 1.5 (a_i + a_j) (what snapshots colour by)
 };
 FrameStructure analyze_snapshot(const TrajectorySnapshot& snapshot);
 

@@ -139,6 +139,31 @@ TEST(TrajectoryAnalysis, FccLatticeIsCrystallineAndGasIsNot) {
   EXPECT_DOUBLE_EQ(gas.g_eta_mean, direct.mean_correlation);
 }
 
+// Mixed radii (issue 17): the frame carries particles/all/radius, d is twice their mean, and the
+// measures use the pair-scaled neighbour ranges.
+TEST(TrajectoryAnalysis, MixedRadiiAreReadAndUsed) {
+  const fs::path dir = scratch("mixed");
+  std::vector<double> radii(particle_count);
+  for (int i = 0; i < particle_count; ++i) radii[i] = i % 2 == 0 ? 0.5 : 0.9;
+  H5mdWriter writer((dir / "trajectory.h5md").string(), particle_count, radii, std::vector<int>(particle_count, 1),
+                    "test", false);
+  const Positions gas = random_positions(9);
+  TrajectoryFrame frame;
+  frame.box_lengths = Vec3::Constant(box_edge());
+  frame.positions = &gas;
+  writer.write_frame(frame);
+  writer.flush();
+  const TrajectorySnapshot snapshot = read_trajectory_frame((dir / "trajectory.h5md").string(), 0);
+  EXPECT_EQ(snapshot.radii, radii);
+  EXPECT_NEAR(snapshot.diameter, 1.4, 1e-12);
+  const FrameStructure measured = analyze_snapshot(snapshot);
+  const StructureSummary direct = summarize_structure(snapshot.positions, snapshot_box(snapshot), radii);
+  EXPECT_EQ(measured.q6_mean, direct.mean_q6);
+  EXPECT_EQ(measured.g_eta_mean, direct.mean_correlation);
+  EXPECT_EQ(measured.crystalline_fraction, direct.crystalline_fraction);
+  EXPECT_NE(measured.q6_mean, summarize_structure(snapshot.positions, snapshot_box(snapshot), 1.4).mean_q6);
+}
+
 TEST(AnalyzeCommand, PrintsWritesAndH5pyReadsTheObservables) {
   const fs::path dir = write_lattice_and_gas("cli");
   std::string output;

@@ -71,6 +71,28 @@ TEST(StartingPositions, TheCacheKeepsTheRadii) {
   EXPECT_TRUE(other.radii.empty());
 }
 
+// A cache file that carries the distribution's key but no radii (written by hand, so its key and
+// checksum are valid) is not taken for the distribution's configuration.
+TEST(StartingPositions, ACachedFileWithoutRadiiIsRebuiltForADistribution) {
+  const Scratch scratch;
+  const Case c = lognormal_case();
+  ConfigurationRequest request;
+  request.radius = 0.5;
+  request.sizes = c.particles.size_distribution;
+  request.phi = 0.4;
+  request.count = 120;
+  request.seed = 4;
+  const std::string key = configuration_cache_key(request);
+  request.sizes = SizeDistribution{};
+  InitialConfiguration impostor = build_configuration(request);
+  impostor.cache_key = key;
+  std::filesystem::create_directories(scratch.path("cache"));
+  write_initial_configuration(scratch.path("cache/" + key + ".h5"), impostor);
+  const StartingPositions start = starting_positions(c, scratch.path("cache"));
+  EXPECT_EQ(start.summary.at("source"), "built");
+  EXPECT_EQ(start.radii.size(), 120u);
+}
+
 TEST(StartingPositions, MonodisperseCasesCarryNoRadii) {
   const Case c = load_case({{"scene", "shear"}, {"particles", {{"kind", "bubble"}, {"phi", 0.3}, {"count", 60}}}});
   const StartingPositions start = starting_positions(c, "");

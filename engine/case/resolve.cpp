@@ -238,7 +238,14 @@ void resolve_count_and_phi(const Section& p, const Context& c, Json& out) {
   p.forbid("from_hash", "only with particles.from");
   const int count = static_cast<int>(schema::integer(p.user("count"), p.path("count"), 1, int_max));
   const double phi = read_phi(p, "particles.count");
-  // A size distribution's box holds the volume of the radii drawn for this seed: phi is exact.
+  // A size distribution's box holds the volume of the radii drawn for this seed: phi is exact. Drawing
+  // them here is bounded far above any runnable N (10^7 particles need about 60 GB, memory_estimate).
+  constexpr int max_drawn_count = 10'000'000;
+  if (!c.radius_value.is_number() && count > max_drawn_count)
+    fail(p.path("count"),
+         "must be at most " + std::to_string(max_drawn_count) +
+             " with a size distribution (its radii are drawn to size the box)",
+         p.user("count"));
   const double edge = c.radius_value.is_number() ? std::cbrt(count * sphere_volume(c.radius) / phi)
                                                  : planned([&] { return configuration_box_edge(configuration_request(c, phi, count)); });
   out["phi"] = phi;

@@ -153,6 +153,9 @@ TEST(SizeDistribution, InvalidDistributionsNameTheirKey) {
   expect_error(shear(bidisperse({0.4}, {0.5, 0.5})), "particles.radius.radii", "must be [a1, a2]");
   expect_error(shear(bidisperse({0.4, 0}, {0.5, 0.5})), "particles.radius.radii[1]", "must be > 0");
   expect_error(shear(bidisperse({0.1, 1.1}, {0.5, 0.5})), "particles.radius.radii", "at most 10 times the smaller");
+  Json huge = shear(lognormal(0.5, 0.1));
+  huge["particles"]["count"] = 20'000'000;
+  expect_error(huge, "particles.count", "at most 10000000 with a size distribution");
   Json both = bidisperse({0.4, 0.6}, {0.5, 0.5});
   both["volume_fractions"] = {0.5, 0.5};
   expect_error(shear(both), "particles.radius", "exactly one of number_fractions or volume_fractions");

@@ -184,7 +184,12 @@ std::vector<std::string> campaign_names(const Database& database) {
 
 namespace {
 
-constexpr const char* case_state_columns = "c.case_id, c.status, c.attempts, c.retries, c.slurm_job_id, c.slurm_array_index";
+// The columns of migration 2 (retries, the Slurm task) read as their defaults from a database still at
+// schema 1: read-only commands (status, --dry-run) never migrate, and such a database has neither.
+std::string case_state_columns(const Database& database) {
+  return database.schema_version() >= 2 ? "c.case_id, c.status, c.attempts, c.retries, c.slurm_job_id, c.slurm_array_index"
+                                        : "c.case_id, c.status, c.attempts, 0, NULL, NULL";
+}
 
 CaseState case_state_of(const Statement& row) {
   return {row.text(0), case_status_from_string(row.text(1)), static_cast<int>(row.integer(2)),
@@ -194,7 +199,7 @@ CaseState case_state_of(const Statement& row) {
 }  // namespace
 
 std::vector<CaseState> campaign_case_states(const Database& database, std::int64_t campaign_id) {
-  auto select = database.prepare(std::string("SELECT ") + case_state_columns + R"sql(
+  auto select = database.prepare("SELECT " + case_state_columns(database) + R"sql(
 FROM campaign_cases m JOIN cases c USING (case_id) WHERE m.campaign_id = ? ORDER BY m.position)sql");
   select.bind(1, campaign_id);
   std::vector<CaseState> states;
@@ -203,13 +208,14 @@ FROM campaign_cases m JOIN cases c USING (case_id) WHERE m.campaign_id = ? ORDER
 }
 
 std::optional<CaseState> case_state(const Database& database, const std::string& case_id) {
-  auto select = database.prepare(std::string("SELECT ") + case_state_columns + " FROM cases c WHERE case_id = ?");
+  auto select = database.prepare("SELECT " + case_state_columns(database) + " FROM cases c WHERE case_id = ?");
   select.bind(1, case_id);
   if (!select.step()) return std::nullopt;
   return case_state_of(select);
 }
 
 std::vector<SlurmTask> campaign_slurm_tasks(const Database& database, std::int64_t campaign_id) {
+  if (database.schema_version() < 2) return {};  // before the Slurm backend: no case went to Slurm
   auto select = database.prepare(R"sql(
 SELECT c.case_id, c.slurm_job_id, c.slurm_array_index FROM campaign_cases m JOIN cases c USING (case_id)
 WHERE m.campaign_id = ? AND c.status = 'running' AND c.slurm_job_id IS NOT NULL
@@ -415,6 +421,22 @@ WHERE m.campaign_id = ? ORDER BY m.position)sql");
   return outcomes;
 }
 
+std::optional<double> measured_cpu_seconds(const Database& database, const std::string& case_id) {
+  auto select = database.prepare("SELECT cpu_seconds FROM results WHERE case_id = ?");
+  select.bind(1, case_id);
+  if (!select.step()) return std::nullopt;
+  return select.optional_real(0);
+}
+
+std::vector<std::pair<double, double>> case_series(const Database& database, const std::string& case_id) {
+  auto select = database.prepare(
+      "SELECT strain, eta_r FROM series WHERE case_id = ? AND strain IS NOT NULL AND eta_r IS NOT NULL ORDER BY sample");
+  select.bind(1, case_id);
+  std::vector<std::pair<double, double>> series;
+  while (select.step()) series.emplace_back(*select.optional_real(0), *select.optional_real(1));
+  return series;
+}
+
 void store_curves(const Database& database, std::int64_t campaign_id, const std::vector<Curve>& curves) {
   Transaction transaction(database);
   for (const char* table : {"fits", "curve_points", "curves"})
@@ -476,10 +498,16 @@ std::vector<Curve> stored_curves(const Database& database, std::int64_t campaign
 SELECT x, eta_r, eta_r_stderr, replicas_done, replicas_failed, replicas FROM curve_points
 WHERE campaign_id = ? AND curve_index = ? ORDER BY x)sql");
     points.bind(1, campaign_id).bind(2, curve.index);
-    while (points.step())
-      curve.points.push_back({points.real(0), points.optional_real(1), points.optional_real(2),
-                              static_cast<int>(points.integer(3)), static_cast<int>(points.integer(4)),
-                              static_cast<int>(points.integer(5))});
+    while (points.step()) {
+      CurvePoint point;  // the drift marks are not stored: froth table computes them from the series
+      point.x = points.real(0);
+      point.eta_r = points.optional_real(1);
+      point.eta_r_stderr = points.optional_real(2);
+      point.replicas_done = static_cast<int>(points.integer(3));
+      point.replicas_failed = static_cast<int>(points.integer(4));
+      point.replicas = static_cast<int>(points.integer(5));
+      curve.points.push_back(point);
+    }
     auto fit = database.prepare(
         "SELECT c1, c2, rms_residual, weighted, points FROM fits WHERE campaign_id = ? AND curve_index = ?");
     fit.bind(1, campaign_id).bind(2, curve.index);

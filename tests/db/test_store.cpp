@@ -8,6 +8,7 @@
 #include <sqlite3.h>
 
 #include "db/store.hpp"
+#include "tests/common/scratch_dir.hpp"
 
 namespace froth::db {
 const std::vector<std::string>& migrations();  // db/schema.cpp
@@ -18,10 +19,10 @@ using namespace froth::db;
 
 namespace {
 
+// Under one folder per process, removed when the test binary exits.
 fs::path fresh_db(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("froth_test_db_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const fs::path path = dir / (name + ".db");
+  static const froth::testing::ScratchDir root("froth_test_db_", "all");
+  const fs::path path = root.dir / (name + ".db");
   for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(path.string() + suffix);
   return path;
 }
@@ -121,7 +122,7 @@ TEST(Store, CurvesRoundTrip) {
   curve.index = 0;
   curve.label = "bubble epsilon=0.008";
   curve.group_keys = {{"particles.kind", "bubble"}};
-  curve.points = {{0.1, 1.2, 0.01, 1, 0, 1}, {0.2, std::nullopt, std::nullopt, 0, 1, 1}};
+  curve.points = {{0.1, 1.2, 0.01, 1, 0, 1, 0, std::nullopt}, {0.2, std::nullopt, std::nullopt, 0, 1, 1, 0, std::nullopt}};
   curve.fit = QuadraticFit{2.5, 3.0, 0.01, true, 2};
   store_curves(database, id, {curve});
   store_curves(database, id, {curve});  // replaces, never duplicates
@@ -182,24 +183,73 @@ TEST(Store, SlurmTasksAndRetriesAreKeptUntilTheCaseIsQueuedAgain) {
   EXPECT_EQ(case_state(database, "aaaa")->retries, 0);
 }
 
-TEST(Database, AVersionOneDatabaseIsMigratedToTwoKeepingItsCases) {
-  const auto path = fresh_db("version1");
-  {  // a database as froth wrote it before migration 2 existed
-    sqlite3* raw = nullptr;
-    ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
-    const std::string v1 = froth::db::migrations().at(0) +
-                           "CREATE TABLE schema_version (version INTEGER PRIMARY KEY, applied_at REAL NOT NULL);"
-                           "INSERT INTO schema_version VALUES (1, 0);"
-                           "INSERT INTO cases (case_id, resolved, status, attempts) VALUES ('old1', '{}', 'done', 3);";
-    EXPECT_EQ(sqlite3_exec(raw, v1.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(raw);
-    sqlite3_close(raw);
-  }
-  const Database database(path, OpenMode::read_write);
-  EXPECT_EQ(database.schema_version(), 2);
+namespace {
+
+// A database as froth wrote it before migration 2 existed: campaign 1 with case `old1`.
+void write_schema_one(const fs::path& path, const std::string& status, int attempts) {
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+  const std::string v1 = froth::db::migrations().at(0) +
+                         "CREATE TABLE schema_version (version INTEGER PRIMARY KEY, applied_at REAL NOT NULL);"
+                         "INSERT INTO schema_version VALUES (1, 0);"
+                         "INSERT INTO campaigns (campaign_id, name, definition, created_at) VALUES (1, 'old', '{}', 0);"
+                         "INSERT INTO cases (case_id, resolved, status, attempts) VALUES ('old1', '{}', '" + status +
+                         "', " + std::to_string(attempts) + ");"
+                         "INSERT INTO campaign_cases VALUES (1, 'old1', 0, 0, 0, '{}');";
+  EXPECT_EQ(sqlite3_exec(raw, v1.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(raw);
+  sqlite3_close(raw);
+}
+
+// Case `old1` as written, the columns of migration 2 at their defaults (no retries, no Slurm task).
+void expect_old_case(const Database& database, CaseStatus status, int attempts) {
   const auto state = case_state(database, "old1");
   ASSERT_TRUE(state);
-  EXPECT_EQ(state->status, CaseStatus::done);
-  EXPECT_EQ(state->attempts, 3);
+  EXPECT_EQ(state->status, status);
+  EXPECT_EQ(state->attempts, attempts);
   EXPECT_EQ(state->retries, 0);
   EXPECT_FALSE(state->slurm_job_id);
+}
+
+}  // namespace
+
+TEST(Database, AVersionOneDatabaseIsMigratedToTwoKeepingItsCases) {
+  const auto path = fresh_db("version1");
+  write_schema_one(path, "done", 3);
+  const Database database(path, OpenMode::read_write);
+  EXPECT_EQ(database.schema_version(), 2);
+  expect_old_case(database, CaseStatus::done, 3);
+}
+
+TEST(Database, ReadOnlyReadsASchemaOneDatabaseAsItIsWithoutMigrating) {
+  const auto path = fresh_db("readonly_version1");
+  write_schema_one(path, "running", 2);
+  {
+    const Database database(path, OpenMode::read_only);
+    EXPECT_EQ(database.schema_version(), 1);
+    expect_old_case(database, CaseStatus::running, 2);  // read from the columns schema 1 has
+    EXPECT_EQ(campaign_case_states(database, 1).size(), 1u);
+    EXPECT_TRUE(campaign_slurm_tasks(database, 1).empty());
+    EXPECT_EQ(campaign_summaries(database).at(0).running, 1);
+  }
+  EXPECT_EQ(Database(path, OpenMode::read_only).schema_version(), 1);  // still: reading never migrates
+}
+
+TEST(Database, ReadOnlyRefusesANewerSchemaNamingBothVersions) {
+  const auto path = fresh_db("readonly_newer");
+  { const Database database(path, OpenMode::read_write); }
+  {
+    sqlite3* raw = nullptr;
+    ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+    EXPECT_EQ(sqlite3_exec(raw, "INSERT INTO schema_version VALUES (99, 0)", nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(raw);
+  }
+  try {
+    const Database database(path, OpenMode::read_only);
+    FAIL() << "a database of schema 99 was opened";
+  } catch (const DbError& error) {
+    EXPECT_NE(std::string(error.what()).find("has schema version 99, newer than this froth reads (" +
+                                             std::to_string(current_schema_version()) + ")"),
+              std::string::npos)
+        << error.what();
+  }
 }

@@ -300,24 +300,30 @@ RadialDistribution radial_distribution(const Positions& positions, const LeesEdw
   return result;
 }
 
-StructureSummary summarize_structure(const Positions& positions, const LeesEdwardsBox& box,
-                                     double diameter, const CrystallinityOptions& options) {
+namespace {
+
+// `sizes`: one diameter, or one radius per particle.
+template <class Sizes>
+StructureSummary summarize(const Positions& positions, const LeesEdwardsBox& box, const Sizes& sizes,
+                           const CrystallinityOptions& options) {
   StructureSummary summary;
   if (positions.empty()) return summary;
-  summary.mean_correlation = mean_of(local_correlation(positions, box, diameter, options.range_diameters));
-  summary.mean_q6 = mean_of(steinhardt_q(positions, box, diameter, 6, options.range_diameters));
-  summary.crystalline_fraction = crystallinity(positions, box, diameter, options).fraction;
+  summary.mean_correlation = mean_of(local_correlation(positions, box, sizes, options.range_diameters));
+  summary.mean_q6 = mean_of(steinhardt_q(positions, box, sizes, 6, options.range_diameters));
+  summary.crystalline_fraction = crystallinity(positions, box, sizes, options).fraction;
   return summary;
+}
+
+}  // namespace
+
+StructureSummary summarize_structure(const Positions& positions, const LeesEdwardsBox& box,
+                                     double diameter, const CrystallinityOptions& options) {
+  return summarize(positions, box, diameter, options);
 }
 
 StructureSummary summarize_structure(const Positions& positions, const LeesEdwardsBox& box,
                                      const std::vector<double>& radii, const CrystallinityOptions& options) {
-  StructureSummary summary;
-  if (positions.empty()) return summary;
-  summary.mean_correlation = mean_of(local_correlation(positions, box, radii, options.range_diameters));
-  summary.mean_q6 = mean_of(steinhardt_q(positions, box, radii, 6, options.range_diameters));
-  summary.crystalline_fraction = crystallinity(positions, box, radii, options).fraction;
-  return summary;
+  return summarize(positions, box, radii, options);
 }
 
 }  // namespace froth

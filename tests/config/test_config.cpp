@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "engine/case/configuration_file.hpp"
+#include "tests/config/brute_force.hpp"
 #include "engine/config/configuration.hpp"
 #include "engine/geometry/box.hpp"
 #include "engine/observables/structure.hpp"
@@ -23,22 +24,12 @@ constexpr double radius = 0.7;
 constexpr double diameter = 2 * radius;
 
 ConfigurationRequest by_count(double phi, int count, std::uint64_t seed = 1) {
-  ConfigurationRequest request;
-  request.radius = radius;
-  request.phi = phi;
-  request.count = count;
-  request.seed = seed;
-  return request;
+  return testing::request_by_count(radius, SizeDistribution{}, phi, count, seed);
 }
 
 // Brute force over all pairs, independent of the builder's cell grid.
 double brute_force_min_distance(const InitialConfiguration& c) {
-  const LeesEdwardsBox box(c.box_lengths, 0);
-  double min_r = INFINITY;
-  for (std::size_t i = 0; i < c.positions.size(); ++i)
-    for (std::size_t j = i + 1; j < c.positions.size(); ++j)
-      min_r = std::min(min_r, box.minimum_image(c.positions[j] - c.positions[i]).norm());
-  return min_r;
+  return testing::brute_force_min_pair(c, [](std::size_t, std::size_t) { return 1.0; });
 }
 
 std::string temporary_path(const std::string& name) {

@@ -12,6 +12,7 @@
 #include "engine/config/configuration.hpp"
 #include "engine/config/size_distribution.hpp"
 #include "engine/geometry/box.hpp"
+#include "tests/config/brute_force.hpp"
 
 namespace froth {
 namespace {
@@ -34,23 +35,12 @@ SizeDistribution bidisperse(double a1, double a2, double x1) {
 }
 
 ConfigurationRequest by_count(const SizeDistribution& sizes, double phi, int count, std::uint64_t seed = 1) {
-  ConfigurationRequest request;
-  request.sizes = sizes;
-  request.radius = sizes.number_mean_radius();
-  request.phi = phi;
-  request.count = count;
-  request.seed = seed;
-  return request;
+  return testing::request_by_count(sizes.number_mean_radius(), sizes, phi, count, seed);
 }
 
 // Smallest r_ij / (a_i + a_j) over all pairs, brute force (independent of the builder's grid).
 double min_contact_ratio(const InitialConfiguration& c) {
-  const LeesEdwardsBox box(c.box_lengths, 0);
-  double ratio = INFINITY;
-  for (std::size_t i = 0; i < c.positions.size(); ++i)
-    for (std::size_t j = i + 1; j < c.positions.size(); ++j)
-      ratio = std::min(ratio, box.minimum_image(c.positions[j] - c.positions[i]).norm() / (c.radii[i] + c.radii[j]));
-  return ratio;
+  return testing::brute_force_min_pair(c, [&](std::size_t i, std::size_t j) { return c.radii[i] + c.radii[j]; });
 }
 
 std::string checksum(const std::vector<double>& values) {

@@ -15,13 +15,18 @@
 
 namespace froth {
 
-// Pair statistics over the current neighbour list (physics.md 7 validity).
+// Pair statistics over the current neighbour list (physics.md 7 validity). With mixed radii the pair
+// closest by centre distance need not be the one closest to contact: the failure rule compares each
+// pair's r / (a_i + a_j) with run.max_overlap_distance / (2a) (docs/polydispersity-laws.md).
 struct PairStatistics {
-  double min_centre_distance = INFINITY;
+  double min_centre_distance = INFINITY;  // smallest r
   int closest_i = -1;
   int closest_j = -1;
-  int overlapping_pairs = 0;  // r < 2a
-  double deepest_overlap = 0; // max (2a - r) over overlapping pairs, >= 0
+  double min_contact_ratio = INFINITY;    // smallest r / (a_i + a_j) (= min_centre_distance / 2a at equal radii)
+  int contact_closest_i = -1;
+  int contact_closest_j = -1;
+  int overlapping_pairs = 0;  // r < a_i + a_j
+  double deepest_overlap = 0; // max (a_i + a_j - r) over overlapping pairs, >= 0
   int pairs_at_cap = 0;       // direct-force laws at their cap (elastic deflection)
 };
 
@@ -47,9 +52,11 @@ struct DynamicsState {
 
 class Dynamics {
  public:
-  // `radii`: one per particle, or empty for all particles.radius. The radius is a per-particle
-  // property (polydisperse suspensions are the next step); the formulas are monodisperse, so mixed
-  // radii are refused (std::invalid_argument).
+  // `radii`: one per particle, or empty for all particles.radius (the reference radius a). Mixed radii
+  // take each pair's two-radius laws (a coefficient that would be <= 0 for a pair beyond its own
+  // validity is zero), each particle's own far field, volume and mass (docs/polydispersity-laws.md);
+  // a model without a two-radius form is refused (CaseError naming its key). A wrong count or a
+  // radius <= 0 is std::invalid_argument.
   Dynamics(const Case& c, const LeesEdwardsBox& box, Positions positions, std::vector<double> radii = {});
   ~Dynamics();
   Dynamics(Dynamics&&) noexcept;

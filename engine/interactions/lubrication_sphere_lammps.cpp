@@ -1,10 +1,16 @@
 // Sphere `lammps` (physics.md 4): stock LAMMPS `pair lubricate` with flaglog 1. No xi L terms, a
-// quarter of the Jeffrey-Onishi pump log term, contact-point lever l = a.
+// quarter of the Jeffrey-Onishi pump log term, contact-point levers l_i = a_i.
+// Unequal radii (docs/polydispersity-laws.md): the same terms, each with its Jeffrey-Onishi radius
+// dependence (jeffrey_onishi.hpp), as LAMMPS's `pair lubricate/poly` writes the 1/xi squeeze and the
+// slide log; lubricate/poly itself differs from lubricate at equal radii and is not reciprocal at
+// unequal ones, so froth reduces to lubricate instead.
 #include <cmath>
 #include <memory>
 
 #include "engine/case/case.hpp"
+#include "engine/interactions/jeffrey_onishi.hpp"
 #include "engine/interactions/lubrication.hpp"
+#include "engine/interactions/sphere_squeeze.hpp"
 
 namespace froth {
 namespace {
@@ -12,26 +18,35 @@ namespace {
 class SphereLammps final : public LubricationModel {
  public:
   SphereLammps(double radius, double viscosity)
-      : radius_(radius),
-        inv_radius_(1.0 / radius),
-        squeeze_scale_(6.0 * pi * viscosity * radius),
-        slide_scale_(pi * viscosity * radius),
-        pump_scale_(8.0 * pi * viscosity * radius * radius * radius) {}
+      : LubricationModel(radius), k_(radius, viscosity) {}
 
-  LubricationCoefficients coefficients(double /*r*/, double gap) const override {
-    const double xi = gap * inv_radius_;
+  LubricationCoefficients coefficients(const PairGeometry& pair) const override {
+    if (!at_reference_radius(pair)) return unequal(pair);
+    const double xi = pair.gap * k_.inv_radius;
     const double L = -std::log(xi);
-    return {.squeeze = squeeze_scale_ * (0.25 / xi + (9.0 / 40.0) * L),
-            .slide = slide_scale_ * L,
-            .pump = pump_scale_ * (3.0 / 160.0) * L,
+    return {.squeeze = k_.squeeze * (0.25 / xi + (9.0 / 40.0) * L),
+            .slide = k_.slide * L,
+            .pump = k_.pump * (3.0 / 160.0) * L,
             .twist = 0.0,
-            .lever = radius_};
+            .lever = k_.radius};
   }
   bool couples_rotation() const override { return true; }
   std::string name() const override { return "lammps"; }
 
  private:
-  double radius_, inv_radius_, squeeze_scale_, slide_scale_, pump_scale_;
+  LubricationCoefficients unequal(const PairGeometry& pair) const {
+    const JeffreyOnishiPair jo(pair.radius_1, pair.radius_2);
+    const double xi = jo.xi(pair.gap);
+    const double L = -std::log(xi);
+    return {.squeeze = k_.six_pi_mu * (jo.squeeze_singular(xi) + jo.squeeze_log(L)),
+            .slide = k_.six_pi_mu * jo.slide_log(L),
+            .pump = 0.25 * k_.pi_mu * jo.pump_log(L),
+            .twist = 0.0,
+            .lever = 0.5 * (pair.radius_1 + pair.radius_2),
+            .lever_split = 0.5 * (pair.radius_1 - pair.radius_2)};
+  }
+
+  SphereScales k_;
 };
 
 }  // namespace

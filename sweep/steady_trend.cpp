@@ -6,31 +6,9 @@
 #include <limits>
 
 #include "db/store.hpp"
+#include "engine/observables/viscosity.hpp"
 
 namespace froth::sweep {
-namespace {
-
-// Block means of the steady window, assigned as engine/observables/viscosity.cpp does (a sample on a
-// block boundary starts the next block; the last partial block is dropped).
-std::vector<double> block_means(const std::vector<std::pair<double, double>>& series, double steady_from,
-                                double block_strain, double end_strain) {
-  const int complete = std::max(0, static_cast<int>(std::floor((end_strain - steady_from) / block_strain + 1e-9)));
-  std::vector<double> sum(complete, 0.0);
-  std::vector<int> count(complete, 0);
-  for (const auto& [strain, eta_r] : series) {
-    if (strain < steady_from - 1e-12 || !std::isfinite(eta_r)) continue;
-    const int block = static_cast<int>(std::floor((strain - steady_from) / block_strain + 1e-9));
-    if (block >= complete) continue;
-    sum[block] += eta_r;
-    ++count[block];
-  }
-  std::vector<double> means;
-  for (int b = 0; b < complete; ++b)
-    if (count[b] > 0) means.push_back(sum[b] / count[b]);
-  return means;
-}
-
-}  // namespace
 
 double student_t_critical_1_percent(int dof) {
   // t_{0.995, dof}: exact to the digits shown for dof <= 30, then the Cornish-Fisher expansion about the
@@ -47,7 +25,10 @@ double student_t_critical_1_percent(int dof) {
 
 std::optional<SteadyTrend> steady_trend(const std::vector<std::pair<double, double>>& series, double steady_from,
                                         double block_strain, double end_strain) {
-  const std::vector<double> means = block_means(series, steady_from, block_strain, end_strain);
+  std::vector<std::pair<double, double>> finite;
+  for (const auto& sample : series)
+    if (std::isfinite(sample.second)) finite.push_back(sample);
+  const std::vector<double> means = steady_block_means(finite, steady_from, block_strain, end_strain);
   const int k = static_cast<int>(means.size());
   if (k < min_trend_blocks) return std::nullopt;
   // Least squares on the block index; the line's change over the window is slope (k - 1).

@@ -1,5 +1,6 @@
 #include "engine/observables/viscosity.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace froth {
@@ -15,24 +16,38 @@ int block_of(double strain, double steady_from, double block_strain, int complet
 
 }  // namespace
 
-ViscosityEstimate steady_state_viscosity(const std::vector<ViscositySample>& samples, double steady_from,
-                                         double block_strain, double end_strain) {
-  ViscosityEstimate estimate;
+std::vector<double> steady_block_means(const std::vector<std::pair<double, double>>& strain_and_eta_r,
+                                       double steady_from, double block_strain, double end_strain) {
   const int complete_blocks =
       std::max(0, static_cast<int>(std::floor((end_strain - steady_from) / block_strain + 1e-9)));
   std::vector<double> block_sum(complete_blocks, 0.0);
   std::vector<int> block_count(complete_blocks, 0);
+  for (const auto& [strain, eta_r] : strain_and_eta_r) {
+    if (strain < steady_from - 1e-12) continue;
+    const int block = block_of(strain, steady_from, block_strain, complete_blocks);
+    if (block >= 0) {
+      block_sum[block] += eta_r;
+      ++block_count[block];
+    }
+  }
+  std::vector<double> means;
+  for (int b = 0; b < complete_blocks; ++b)
+    if (block_count[b] > 0) means.push_back(block_sum[b] / block_count[b]);
+  return means;
+}
+
+ViscosityEstimate steady_state_viscosity(const std::vector<ViscositySample>& samples, double steady_from,
+                                         double block_strain, double end_strain) {
+  ViscosityEstimate estimate;
   double sum = 0;
+  std::vector<std::pair<double, double>> strain_and_eta_r;
+  strain_and_eta_r.reserve(samples.size());
   for (const auto& sample : samples) {
+    strain_and_eta_r.emplace_back(sample.strain, sample.eta_r);
     if (sample.strain < steady_from - 1e-12) continue;
     sum += sample.eta_r;
     for (const auto& [name, value] : sample.parts) estimate.parts[name] += value;
     ++estimate.samples;
-    const int block = block_of(sample.strain, steady_from, block_strain, complete_blocks);
-    if (block >= 0) {
-      block_sum[block] += sample.eta_r;
-      ++block_count[block];
-    }
   }
   if (estimate.samples == 0) {
     estimate.eta_r = NAN;
@@ -41,9 +56,7 @@ ViscosityEstimate steady_state_viscosity(const std::vector<ViscositySample>& sam
   }
   estimate.eta_r = sum / estimate.samples;
   for (auto& [name, value] : estimate.parts) value /= estimate.samples;
-  std::vector<double> means;
-  for (int b = 0; b < complete_blocks; ++b)
-    if (block_count[b] > 0) means.push_back(block_sum[b] / block_count[b]);
+  const std::vector<double> means = steady_block_means(strain_and_eta_r, steady_from, block_strain, end_strain);
   estimate.blocks = static_cast<int>(means.size());
   if (estimate.blocks < 2) {
     estimate.warnings.push_back("fewer than 2 steady blocks of run.block_strain: no standard error");

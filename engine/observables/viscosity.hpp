@@ -4,6 +4,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace froth {
@@ -22,6 +23,12 @@ struct ViscosityEstimate {
   int samples = 0;
   std::vector<std::string> warnings;
 };
+
+// The mean eta_r of each complete block of the steady window, in order (empty blocks skipped; a last
+// partial block dropped): the blocks the standard error comes from, also what the sweep's drift test
+// (sweep/steady_trend.hpp) fits. `strain_and_eta_r`: one (strain, eta_r) per sample.
+std::vector<double> steady_block_means(const std::vector<std::pair<double, double>>& strain_and_eta_r,
+                                       double steady_from, double block_strain, double end_strain);
 
 // steady_from: strain where averaging starts; block_strain: strain per block; end_strain: the run's
 // final strain (a last partial block is dropped from the error estimate).

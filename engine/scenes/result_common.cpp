@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "engine/config/size_distribution.hpp"
 #include "engine/dynamics/block_kernels.hpp"
 #include "engine/interactions/lubrication.hpp"
 #include "engine/version.hpp"
@@ -107,8 +108,26 @@ Json SolverStatistics::to_json() const {
 void OverlapStatistics::add(const PairStatistics& pairs, double radius) { add_at_contact(pairs, 2 * radius); }
 
 void OverlapStatistics::add(const PairStatistics& pairs, const std::vector<double>& radii) {
-  const bool paired = pairs.closest_i >= 0 && pairs.closest_j >= 0;
-  add_at_contact(pairs, paired ? radii.at(pairs.closest_i) + radii.at(pairs.closest_j) : 0.0);
+  // At equal radii the closest pair is the one closest to contact: the one-radius form, bit for bit.
+  if (equal_radii(radii)) return add_at_contact(pairs, radii.empty() ? 0.0 : 2 * radii.front());
+  // Mixed radii: the pair closest to contact, smallest r / (a_i + a_j), in the sample and over the run.
+  const int i = pairs.contact_closest_i, j = pairs.contact_closest_j;
+  if (i >= 0 && j >= 0) {
+    const double contact = radii.at(i) + radii.at(j);
+    const bool first = closest_i_ < 0 || closest_j_ < 0;
+    const double best = first ? INFINITY : contact_ratio(radii);
+    if (pairs.min_contact_ratio < best) {
+      min_gap_ = pairs.min_contact_ratio * contact - contact;
+      closest_i_ = i;
+      closest_j_ = j;
+    }
+  }
+  add_counts(pairs);
+}
+
+double OverlapStatistics::contact_ratio(const std::vector<double>& radii) const {
+  const double contact = radii.at(closest_i_) + radii.at(closest_j_);
+  return (min_gap_ + contact) / contact;
 }
 
 Json OverlapStatistics::to_json(double radius) const { return json_at_contact(2 * radius); }
@@ -119,13 +138,17 @@ Json OverlapStatistics::to_json(const std::vector<double>& radii) const {
 }
 
 void OverlapStatistics::add_at_contact(const PairStatistics& pairs, double contact_distance) {
-  ++samples_;
   const double gap = pairs.min_centre_distance - contact_distance;
   if (gap < min_gap_) {
     min_gap_ = gap;
     closest_i_ = pairs.closest_i;
     closest_j_ = pairs.closest_j;
   }
+  add_counts(pairs);
+}
+
+void OverlapStatistics::add_counts(const PairStatistics& pairs) {
+  ++samples_;
   deepest_overlap_ = std::max(deepest_overlap_, pairs.deepest_overlap);
   max_overlapping_pairs_ = std::max(max_overlapping_pairs_, pairs.overlapping_pairs);
   if (pairs.overlapping_pairs > 0) ++samples_with_overlap_;

@@ -29,10 +29,11 @@ class SolverStatistics {
   double residual_max_ = 0;
 };
 
-// Tracks min gap and overlap statistics over a run (physics.md 7 validity). The gap is that of the
-// pair with the smallest centre distance, r - a_i - a_j; `min_centre_distance_diameters` divides
-// that pair's r by its contact distance a_i + a_j (= d at equal radii). With mixed radii the pair
-// closest by centre distance need not have the smallest gap: min_gap is then an upper bound.
+// Tracks min gap and overlap statistics over a run (physics.md 7 validity): the gap r - a_i - a_j of
+// the pair closest to contact over the run, and its r / (a_i + a_j) as `min_centre_distance_diameters`.
+// At equal radii that pair is the one with the smallest centre distance and the ratio is r / d. With
+// mixed radii it is the pair with the smallest r / (a_i + a_j) (PairStatistics::contact_closest_*),
+// whose gap need not be the smallest absolute gap of the run.
 class OverlapStatistics {
  public:
   void add(const PairStatistics& pairs, double radius);
@@ -46,6 +47,8 @@ class OverlapStatistics {
 
  private:
   void add_at_contact(const PairStatistics& pairs, double contact_distance);
+  void add_counts(const PairStatistics& pairs);
+  double contact_ratio(const std::vector<double>& radii) const;  // of the recorded pair
   Json json_at_contact(double contact_distance) const;
 
   double min_gap_ = INFINITY;

@@ -152,27 +152,45 @@ TEST(StartingPositions, DynamicsReceivesTheRadii) {
   EXPECT_EQ(explicit_radii.radii(), implicit.radii());
   const Case mixed = lognormal_case(60);
   StartingPositions poly = starting_positions(mixed, "");
-  const LeesEdwardsBox poly_box(poly.box_lengths, mixed.flow.shear_rate);
-  try {
-    const Dynamics dynamics(mixed, poly_box, poly.positions, poly.radii);
-    EXPECT_EQ(dynamics.radii(), poly.radii);  // once Dynamics takes mixed radii (issue 17, LAWS)
-  } catch (const std::invalid_argument& refused) {
-    // Until then it refuses them, naming mixed radii: the radii did reach it.
-    EXPECT_NE(std::string(refused.what()).find("mixed radii"), std::string::npos) << refused.what();
-  }
+  const Dynamics dynamics(mixed, LeesEdwardsBox(poly.box_lengths, mixed.flow.shear_rate), poly.positions, poly.radii);
+  EXPECT_EQ(dynamics.radii(), poly.radii);
 }
 
-TEST(OverlapStatistics, GapAndCentreDistanceAreThePairs) {
+TEST(OverlapStatistics, MixedRadiiFollowThePairClosestToContact) {
+  const std::vector<double> radii{0.4, 0.5, 0.9, 0.6};
+  PairStatistics pairs;
+  pairs.min_centre_distance = 1.05;  // pair (0, 1): r / (a_i + a_j) = 1.1667
+  pairs.closest_i = 0;
+  pairs.closest_j = 1;
+  pairs.min_contact_ratio = 0.98;    // pair (2, 3), r = 1.47: overlapping by 0.03
+  pairs.contact_closest_i = 2;
+  pairs.contact_closest_j = 3;
+  OverlapStatistics mixed;
+  mixed.add(pairs, radii);
+  EXPECT_NEAR(mixed.min_gap(), -0.03, 1e-15);
+  Json json = mixed.to_json(radii);
+  EXPECT_NEAR(json["min_centre_distance_diameters"].get<double>(), 0.98, 1e-15);
+  EXPECT_EQ(json["closest_pair"], Json({2, 3}));
+  // A later sample nearer contact by ratio replaces it, one farther does not.
+  PairStatistics later = pairs;
+  later.min_contact_ratio = 0.99;
+  later.contact_closest_i = 0;
+  later.contact_closest_j = 1;
+  mixed.add(later, radii);
+  EXPECT_EQ(mixed.to_json(radii)["closest_pair"], Json({2, 3}));
+  later.min_contact_ratio = 0.97;
+  mixed.add(later, radii);
+  json = mixed.to_json(radii);
+  EXPECT_EQ(json["closest_pair"], Json({0, 1}));
+  EXPECT_NEAR(mixed.min_gap(), -0.03 * 0.9, 1e-15);
+  EXPECT_NEAR(json["min_centre_distance_diameters"].get<double>(), 0.97, 1e-15);
+}
+
+TEST(OverlapStatistics, EqualRadiiAreTheOneRadiusForm) {
   PairStatistics pairs;
   pairs.min_centre_distance = 1.05;
   pairs.closest_i = 0;
   pairs.closest_j = 2;
-  OverlapStatistics mixed;
-  mixed.add(pairs, std::vector<double>{0.4, 0.5, 0.6});
-  EXPECT_NEAR(mixed.min_gap(), 0.05, 1e-15);
-  EXPECT_NEAR(mixed.to_json(std::vector<double>{0.4, 0.5, 0.6})["min_centre_distance_diameters"].get<double>(), 1.05,
-              1e-15);
-  // Equal radii: exactly the one-radius form.
   OverlapStatistics one, per_particle;
   one.add(pairs, 0.55);
   per_particle.add(pairs, std::vector<double>(3, 0.55));
@@ -180,8 +198,8 @@ TEST(OverlapStatistics, GapAndCentreDistanceAreThePairs) {
   EXPECT_EQ(one.to_json(0.55), per_particle.to_json(std::vector<double>(3, 0.55)));
   // No pair yet: no gap, and no index into the radii.
   OverlapStatistics none;
-  none.add(PairStatistics{}, std::vector<double>{0.5});
-  EXPECT_TRUE(none.to_json(std::vector<double>{0.5})["min_gap"].is_null());
+  none.add(PairStatistics{}, std::vector<double>{0.5, 0.6});
+  EXPECT_TRUE(none.to_json(std::vector<double>{0.5, 0.6})["min_gap"].is_null());
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -30,10 +31,16 @@ void NeighbourList::rebuild(const Positions& x, const LeesEdwardsBox& box) {
   const double reach = range_ + skin_;
   if (box.periodic()) {
     const Vec3& L = box.lengths();
-    if (L.minCoeff() < 2 * reach)
+    if (L.minCoeff() < 2 * reach) {
+      // At a fixed phi the edge grows as N^(1/3): this factor on the particle count is the least that fits.
+      const double count_factor = std::pow(2 * reach / L.minCoeff(), 3);
+      char factor[32];
+      std::snprintf(factor, sizeof factor, "%.2f", count_factor);
       throw std::invalid_argument("box edge " + std::to_string(L.minCoeff()) +
                                   " is shorter than twice the interaction reach " + std::to_string(reach) +
-                                  ": a pair would meet more than one image; use more particles");
+                                  ": a pair would meet more than one image; at this phi use at least " + factor +
+                                  " times as many particles (more where a larger sample draws larger radii)");
+    }
   }
   const bool cells_pay = box.periodic() && (box.lengths() / reach).minCoeff() >= 4;
   if (cells_pay)

@@ -2,6 +2,7 @@
 
 #include <random>
 #include <set>
+#include <string>
 
 #include "engine/geometry/neighbours.hpp"
 
@@ -63,5 +64,11 @@ TEST(NeighbourList, KeepsListWhileMotionIsInsideTheSkin) {
 TEST(NeighbourList, RefusesBoxesSmallerThanTwiceTheReach) {
   LeesEdwardsBox box(Vec3(3, 3, 3), 1.0);
   NeighbourList list(2.0, 0.4);
-  EXPECT_THROW(list.rebuild(random_positions(10, Vec3(3, 3, 3), 1), box), std::invalid_argument);
+  try {
+    list.rebuild(random_positions(10, Vec3(3, 3, 3), 1), box);
+    FAIL() << "a box of edge 3 took a reach of 2.4";
+  } catch (const std::invalid_argument& e) {
+    // (2 x 2.4 / 3)^3 = 4.096: the message tells the user how many more particles fit the reach.
+    EXPECT_NE(std::string(e.what()).find("at least 4.10 times as many particles"), std::string::npos) << e.what();
+  }
 }

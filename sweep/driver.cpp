@@ -5,12 +5,15 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <csignal>
+#include <cstring>
 #include <cstdio>
 #include <deque>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -305,12 +308,7 @@ class SweepRun {
           // is to blame. Everything is re-queued for the same command run once the cause is fixed.
           if (db::case_state(database_, case_id)->status == db::CaseStatus::running) --attempts_[case_id];
           db::mark_queued(database_, case_id);
-          for (const std::string& running_id : backend.stop_all()) db::mark_queued(database_, running_id);
-          case_locks_.clear();
-          clear_status();
-          err_ << "froth sweep: cannot run: " << error.what()
-               << "\nNo case was recorded as failed; fix the cause and run the same command again.\n";
-          return exit_cannot_run;
+          return stop_cannot_run(backend, error.what());
         }
       }
       show_status();
@@ -320,6 +318,7 @@ class SweepRun {
         if (!conclude(end)) queue.push_back(end.case_id);
         case_locks_.erase(end.case_id);  // after ingesting: the next holder sees the final folder
       }
+      if (work_folder_problem_) return stop_cannot_run(backend, *work_folder_problem_);
       queue.insert(queue.end(), waiting.begin(), waiting.end());
       waiting.clear();
       if (interrupted) {
@@ -365,6 +364,17 @@ class SweepRun {
     // Exit 3: the worker's environment (a write failed, not enough memory, the folder locked) - not the
     // case's fault, so retried like a crash and recorded, if it persists, with the worker's own words.
     if (end.exit_code == exit_cannot_run) what = "could not run (" + how + "): " + last_line(log_tail(dir / "log"));
+    // Unless the work folder itself cannot be written (the disk is full): then every case would fail
+    // the same way and spend its retries, so the sweep stops and this case is re-queued, blameless.
+    if (end.exit_code == exit_cannot_run && !work_folder_problem_) {
+      if (auto problem = work_folder_write_problem()) {
+        work_folder_problem_ = "the worker " + what + "; and the work folder " + work_dir_.string() +
+                               " cannot be written: " + *problem;
+        --attempts_[end.case_id];
+        db::mark_queued(database_, end.case_id);
+        return false;
+      }
+    }
     // The retry budget is the database's: a resumed sweep does not get a fresh one.
     const db::CaseState state = *db::case_state(database_, end.case_id);
     if (state.retries < options_.retries) {
@@ -444,6 +454,14 @@ class SweepRun {
           changed = true;
           if (concluded == Concluded::retry) again.push_back(it->second.case_id);
           it = tracked_.erase(it);
+        }
+        if (work_folder_problem_) {
+          // Nothing is resubmitted into a folder that cannot be written; running tasks go on.
+          clear_status();
+          err_ << "froth sweep: cannot run: " << *work_folder_problem_ << "\nNo case was recorded as failed; the "
+               << tracked_.size() << " Slurm tasks still tracked keep running. Fix the cause and run the same command "
+               << "again to collect them and resubmit the rest.\n";
+          return exit_cannot_run;
         }
         again.insert(again.end(), waiting_.begin(), waiting_.end());
         waiting_.clear();
@@ -559,6 +577,33 @@ class SweepRun {
     out_.flush();
   }
 
+  // Writes, flushes and removes a probe of 1 MiB in the work folder: why it could not, or nothing.
+  // Named by this process, as sweeps of other databases may share the folder.
+  std::optional<std::string> work_folder_write_problem() const {
+    const fs::path probe = work_dir_ / (".write-probe-" + std::to_string(::getpid()));
+    std::optional<std::string> problem;
+    {
+      std::ofstream out(probe, std::ios::binary | std::ios::trunc);
+      const std::string chunk(64 * 1024, '\0');
+      for (int k = 0; out && k < 16; ++k) out.write(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+      out.flush();
+      if (!out) problem = std::string("writing ") + probe.filename().string() + " failed: " + std::strerror(errno);
+    }
+    std::error_code ignored;
+    if (!fs::is_directory(probe, ignored)) fs::remove(probe, ignored);
+    return problem;
+  }
+
+  // Stops every running case (re-queued) and says why; no case is recorded as failed.
+  int stop_cannot_run(Backend& backend, const std::string& why) {
+    for (const std::string& running_id : backend.stop_all()) db::mark_queued(database_, running_id);
+    case_locks_.clear();
+    clear_status();
+    err_ << "froth sweep: cannot run: " << why
+         << "\nNo case was recorded as failed; fix the cause and run the same command again.\n";
+    return exit_cannot_run;
+  }
+
   void fail(const JobEnd& end, const std::string& how, const std::string& error) {
     const std::string tail = log_tail(case_dir(end.case_id) / "log");
     db::mark_failed(database_, end.case_id, {error, how, tail, std::nullopt, end.wall_seconds});
@@ -607,6 +652,7 @@ class SweepRun {
   std::string host_;
   bool tty_;
   fs::path work_dir_;
+  std::optional<std::string> work_folder_problem_;  // set when a worker's exit 3 was the disk's, not the case's
   std::map<std::string, std::size_t> index_of_;
   std::map<std::string, int> attempts_;  // in this run
   fs::path worker_;                       // Slurm: the froth the tasks run

@@ -38,6 +38,10 @@ if [ "$behaviour" = crash_once ] && [ ! -f "$out/crashed_once" ]; then touch "$o
 if [ "$behaviour" = mixed ] && [ "$phi" = 0.2 ]; then
   echo '{"status": "failed", "reason": "overlap below max_overlap_distance"}' > "$out/result.json"; exit 1; fi
 if [ "$behaviour" = mixed ] && [ "$phi" = 0.3 ]; then echo "boom: segfault imitation" >&2; exit 139; fi
+# disk_full at phi 0.2: the work folder becomes unwritable for the sweep (its probe's name taken by a
+# folder, the worker's parent being the sweep) and the worker exits 3 as froth run does on ENOSPC.
+if [ "$behaviour" = disk_full ] && [ "$phi" = 0.2 ] && [ ! -f "$out/../disk_cleared" ]; then
+  mkdir -p "$out/../.write-probe-$PPID"; echo "cannot write trajectory.h5: No space left on device" >&2; exit 3; fi
 eta=$(awk "BEGIN{print 1 + 2.5*$phi}")
 echo "{\"status\": \"ok\", \"eta_r\": $eta, \"eta_r_stderr\": 0.01, \"series\": [[0.5, $eta], [1.0, $eta], [1.5, $eta]]}" > "$out/result.json.tmp"
 mv "$out/result.json.tmp" "$out/result.json"
@@ -104,6 +108,45 @@ TEST(Driver, PhysicsFailureIsNotRetriedCrashesAreThenFailedAndTheCampaignGoesOn)
   EXPECT_NE(table.text.find("0.3,failed"), std::string::npos) << table.text;
   EXPECT_NE(table.text.find("0.1,1.2500 ± 0.01"), std::string::npos) << table.text;
   EXPECT_NE(table.text.find("\nc1,"), std::string::npos) << table.text;
+}
+
+// A worker's exit 3 whose cause is the disk stops the sweep at once: the case is re-queued without
+// spending a retry and nobody is recorded as failed; the same command finishes once the disk is free.
+TEST(Driver, FullDiskStopsTheSweepWithoutSpendingRetries) {
+  Scratch scratch("disk_full");
+  const auto worker = scratch.write("worker.sh", fake_worker("disk_full"), true);
+  const auto file = scratch.write("c.json", campaign("full", "0.1, 0.2, 0.3, 0.4"));
+  const Output run = run_froth("sweep " + sweep_arguments(scratch, file, worker) + " --workers 1 --retries 2");
+  EXPECT_EQ(run.code, 3) << run.text;
+  EXPECT_NE(run.text.find("cannot be written"), std::string::npos) << run.text;
+  EXPECT_NE(run.text.find("No space left on device"), std::string::npos) << run.text;
+  EXPECT_EQ(count(scratch.db(), "SELECT count(*) FROM cases WHERE status = 'failed'"), 0);
+  EXPECT_EQ(count(scratch.db(), "SELECT coalesce(sum(retries), 0) FROM cases"), 0);
+  EXPECT_EQ(count(scratch.db(), "SELECT count(*) FROM cases WHERE status = 'done'"), 1) << "phi 0.1 ran first";
+  // The user frees the disk (the probe's path again writable) and runs the same command.
+  const fs::path work = scratch.dir / "froth-work";
+  for (const auto& entry : fs::directory_iterator(work))
+    if (entry.path().filename().string().rfind(".write-probe-", 0) == 0) fs::remove_all(entry.path());
+  std::ofstream(work / "disk_cleared").put('\n');
+  const Output again = run_froth("sweep " + sweep_arguments(scratch, file, worker) + " --workers 1 --retries 2");
+  EXPECT_EQ(again.code, 0) << again.text;
+  EXPECT_EQ(count(scratch.db(), "SELECT count(*) FROM cases WHERE status = 'done'"), 4);
+}
+
+// A worker's exit 3 while the work folder can be written (a lock, memory) is retried as before.
+TEST(Driver, ExitThreeWithAWritableFolderIsRetried) {
+  Scratch scratch("exit3_retried");
+  const auto worker = scratch.write("worker.sh", R"(#!/bin/bash
+out=$4
+if [ ! -f "$out/once" ]; then touch "$out/once"; echo "not enough memory" >&2; exit 3; fi
+echo '{"status": "ok", "eta_r": 1.5, "eta_r_stderr": 0.01, "series": [[0.5, 1.5], [1.0, 1.5]]}' > "$out/result.json.tmp"
+mv "$out/result.json.tmp" "$out/result.json"
+)", true);
+  const auto file = scratch.write("c.json", campaign("exit3", "0.1"));
+  const Output run = run_froth("sweep " + sweep_arguments(scratch, file, worker) + " --workers 1");
+  EXPECT_EQ(run.code, 0) << run.text;
+  EXPECT_NE(run.text.find("[retry]"), std::string::npos) << run.text;
+  EXPECT_EQ(count(scratch.db(), "SELECT sum(retries) FROM cases"), 1);
 }
 
 TEST(Driver, ResumeAfterSigkillLosesAndDuplicatesNothing) {

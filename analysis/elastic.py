@@ -13,7 +13,6 @@ overlap (centre distance / d) and the pairs at the deflection cap, with failures
 """
 import argparse
 import json
-import math
 import os
 import sqlite3
 import sys
@@ -22,7 +21,8 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+
+from campaigndb import replica_mean  # noqa: E402
 
 
 def rows_of(db, campaign):
@@ -51,19 +51,10 @@ def points(rows):
     return table
 
 
-def mean_of(cases, field):
-    values = [c[field] for c in cases if c["status"] == "done" and c[field] is not None]
-    if not values:
-        return None, None
-    if len(values) > 1:
-        return float(np.mean(values)), float(np.std(values, ddof=1) / math.sqrt(len(values)))
-    return values[0], cases[0]["stderr"] if field == "eta_r" else None
-
-
 def baseline(table, preset, rate, phi):
     for (p, g, f, cap), by_e in table.items():
         if (p, g, f, cap) == (preset, rate, phi, None):
-            return mean_of(by_e[0.0], "eta_r")[0] if 0.0 in by_e else None
+            return replica_mean(by_e[0.0], "eta_r")[0] if 0.0 in by_e else None
     return None
 
 
@@ -80,7 +71,7 @@ def draw(table, field, out, ylabel):
             for key in sorted(k for k in table if k[0] == preset and k[1] == rate and k[3] is not None):
                 colour = f"C{phis.index(key[2]) % 10}"
                 es = sorted(e for e in table[key] if e > 0)
-                ys, errs = zip(*[mean_of(table[key][e], field) for e in es]) if es else ((), ())
+                ys, errs = zip(*[replica_mean(table[key][e], field) for e in es]) if es else ((), ())
                 keep = [i for i, y in enumerate(ys) if y is not None]
                 plotted += len(keep)
                 style = "-o" if key[3] == min(k[3] for k in table if k[3] is not None) else "--s"
@@ -115,8 +106,8 @@ def print_tables(table):
                               key=lambda k: (k[2], -1 if k[3] is None else k[3])):
                 for e in sorted(table[key]):
                     cases = table[key][e]
-                    eta, err = mean_of(cases, "eta_r")
-                    part, _ = mean_of(cases, "elastic")
+                    eta, err = replica_mean(cases, "eta_r")
+                    part, _ = replica_mean(cases, "elastic")
                     done = [c for c in cases if c["status"] == "done"]
                     r_min = min((c["overlaps"].get("min_centre_distance_diameters") or float("nan") for c in done),
                                 default=float("nan"))

@@ -10,22 +10,8 @@ phi and curve, then c1, c2 and the rms residual of each fit. A point is `failed 
 window still trends (froth table's 1 % trend test on the block means; N the change across the window).
 """
 import argparse
-import json
-import os
-import subprocess
-import sys
 
-REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-
-
-def table_json(froth, db, campaign, conditions, weighting):
-    command = [froth, "table", campaign, "--db", db, "--format", "json", "--weighting", weighting]
-    for condition in conditions:
-        command += ["--where", condition]
-    done = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    if done.returncode != 0:
-        sys.exit(f"figure10_tables.py: {' '.join(command)} failed: {done.stderr.strip()}")
-    return json.loads(done.stdout)
+from campaigndb import DEFAULT_FROTH, froth_table
 
 
 def cell(point):
@@ -74,15 +60,15 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--db", required=True)
     parser.add_argument("--campaign", default="figure10-study")
-    parser.add_argument("--froth", default=os.path.join(REPO, "build", "froth"))
+    parser.add_argument("--froth", default=DEFAULT_FROTH)
     parser.add_argument("--presets", default="corrected,published")
     parser.add_argument("--shear-rates", default="1,0.05")
     args = parser.parse_args()
     for preset in args.presets.split(","):
         for rate in args.shear_rates.split(","):
             conditions = [f"model.preset={preset}", f"flow.shear_rate={rate}"]
-            plain = table_json(args.froth, args.db, args.campaign, conditions, "none")
-            weighted = table_json(args.froth, args.db, args.campaign, conditions, "stderr")
+            plain = froth_table("figure10_tables.py", args.froth, args.db, args.campaign, conditions, "none")
+            weighted = froth_table("figure10_tables.py", args.froth, args.db, args.campaign, conditions, "stderr")
             print_facet(f"{preset}, shear rate {rate}", plain, weighted)
 
 

@@ -1,19 +1,19 @@
 #!/usr/bin/env python3
 """The polydispersity study from a froth database: eta_r and the crystalline fraction against the size spread.
 
-    /usr/bin/python3 analysis/polydispersity.py --db poly.db --campaign polydispersity --out poly.png [--table]
+    /usr/bin/python3 analysis/polydispersity.py --db poly.db --campaign polydispersity --out poly.png [--table] [--froth build/froth]
 
 The spread is the lognormal radius distribution's sd / mean as the case asked for it (a plain number
 radius, the monodisperse case, is spread 0). One column per shear rate; top row eta_r, bottom row the
 crystalline fraction at the end of the run (ten Wolde-Frenkel, physics.md 8), one line per (kind, phi),
 replicas averaged (error bar: their standard error, or the run's own block error for a single replica).
-A point whose steady window still trends (the `froth table` drift test) is drawn hollow.
+A point whose steady window still trends is drawn hollow: the drift test is `froth table`'s own (its
+JSON's replicas_drifting and drift_relative_change), matched to the point by the curve's group keys.
 --table prints the Markdown tables of docs/polydispersity.md: per point eta_r, the crystalline
 fraction, the realised radius spread and the drift, with failures named.
 """
 import argparse
 import json
-import math
 import sqlite3
 import sys
 
@@ -21,13 +21,8 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
 
-# Two-sided 1 % points of Student t (dof 1..30), as sweep/steady_trend.cpp; beyond, the normal point.
-T_CRITICAL = [63.657, 9.925, 5.841, 4.604, 4.032, 3.707, 3.499, 3.355, 3.250, 3.169, 3.106, 3.055, 3.012, 2.977,
-              2.947, 2.921, 2.898, 2.878, 2.861, 2.845, 2.831, 2.819, 2.807, 2.797, 2.787, 2.779, 2.771, 2.763,
-              2.756, 2.750]
-
+from campaigndb import DEFAULT_FROTH, froth_table, replica_mean  # noqa: E402
 
 def rows_of(db, campaign):
     found = db.execute("SELECT campaign_id FROM campaigns WHERE name = ?", (campaign,)).fetchone()
@@ -46,55 +41,45 @@ def spread_of(radius):
     return 0.0
 
 
-def drift_of(db, case_id, run):
-    """Relative change of a line through the steady block means, and whether it is significant (1 %)."""
-    samples = db.execute("SELECT strain, eta_r FROM series WHERE case_id = ? AND eta_r IS NOT NULL ORDER BY sample",
-                         (case_id,)).fetchall()
-    start, block, end = float(run["steady_from"]), float(run["block_strain"]), float(run["strain"])
-    complete = int(math.floor((end - start) / block + 1e-9))
-    sums, counts = np.zeros(complete), np.zeros(complete)
-    for strain, eta in samples:
-        if strain < start - 1e-12:
-            continue
-        b = int(math.floor((strain - start) / block + 1e-9))
-        if b < complete:
-            sums[b] += eta
-            counts[b] += 1
-    means = sums[counts > 0] / counts[counts > 0]
-    k = len(means)
-    if k < 4:
-        return None, False
-    x = np.arange(k) - 0.5 * (k - 1)
-    slope = float(np.dot(x, means - means.mean()) / np.dot(x, x))
-    residual = means - means.mean() - slope * x
-    se = math.sqrt(float(np.dot(residual, residual)) / (k - 2) / float(np.dot(x, x)))
-    critical = T_CRITICAL[k - 3] if k - 2 <= 30 else 2.5758
-    return slope * (k - 1) / float(means.mean()), (abs(slope) > critical * se)
+ABSENT = "<absent>"
 
 
-def points(db, rows):
+def value_at(resolved, dotted):
+    """The resolved case's value at a dotted key path, or ABSENT where froth table's group_keys say so:
+    the path is missing, or leads to an object (a law given by its keys, a radius distribution)."""
+    node = resolved
+    for part in dotted.split("."):
+        if not isinstance(node, dict) or part not in node:
+            return ABSENT
+        node = node[part]
+    return ABSENT if isinstance(node, dict) else node
+
+
+def drift_of(curves, resolved):
+    """(replicas drifting, relative change across the window) of the froth table point holding RESOLVED."""
+    phi = float(resolved["particles"]["phi"])
+    for curve in curves:
+        if all(value_at(resolved, key) == value for key, value in curve["group_keys"].items()):
+            for point in curve["points"]:
+                if abs(float(point["x"]) - phi) < 1e-12:
+                    return point["replicas_drifting"], point["drift_relative_change"]
+    return 0, None
+
+
+def points(rows, curves):
     """{(shear_rate, label, phi): {spread: [case dicts]}}; label: the kind, with the preset when not corrected"""
     table = {}
-    for case_id, user, resolved, status, error, eta, err, crystal, q6, sizes in rows:
+    for _case_id, user, resolved, status, error, eta, err, crystal, q6, sizes in rows:
         user, resolved = json.loads(user), json.loads(resolved)
         spread = spread_of(user.get("particles", {}).get("radius", resolved["particles"]["radius"]))
         preset = resolved["model"].get("preset", "corrected")
         label = resolved["particles"]["kind"] + ("" if preset == "corrected" else f" ({preset})")
         key = (float(resolved["flow"]["shear_rate"]), label, float(resolved["particles"]["phi"]))
-        drift, drifting = drift_of(db, case_id, resolved["run"]) if status == "done" else (None, False)
+        drifting, drift = drift_of(curves, resolved)
         table.setdefault(key, {}).setdefault(spread, []).append(
             {"status": status, "error": error, "eta_r": eta, "stderr": err, "crystalline_fraction": crystal,
-             "q6_mean": q6, "sizes": json.loads(sizes) if sizes else None, "drift": drift, "drifting": drifting})
+             "q6_mean": q6, "sizes": json.loads(sizes) if sizes else None, "drift": drift, "drifting": drifting > 0})
     return table
-
-
-def mean_of(cases, field):
-    values = [c[field] for c in cases if c["status"] == "done" and c[field] is not None]
-    if not values:
-        return None, None
-    if len(values) > 1:
-        return float(np.mean(values)), float(np.std(values, ddof=1) / math.sqrt(len(values)))
-    return values[0], (cases[0]["stderr"] if field == "eta_r" else None)
 
 
 def draw(table, out):
@@ -109,7 +94,7 @@ def draw(table, out):
             for row, field in ((0, "eta_r"), (1, "crystalline_fraction")):
                 xs, ys, es, hollow = [], [], [], []
                 for s in spreads:
-                    value, error = mean_of(table[key][s], field)
+                    value, error = replica_mean(table[key][s], field)
                     if value is None:
                         continue
                     xs.append(s)
@@ -135,7 +120,7 @@ def draw(table, out):
 
 def cell(cases, field, digits):
     failed = [c for c in cases if c["status"] == "failed"]
-    value, error = mean_of(cases, field)
+    value, error = replica_mean(cases, field)
     if value is None:
         if failed:
             return f"failed ({len(failed)} of {len(cases)})"
@@ -162,7 +147,7 @@ def print_tables(table):
                 eta = cell(cases, "eta_r", 4) if cases else "—"
                 drifts = [c["drift"] for c in cases if c["drifting"] and c["drift"] is not None]
                 if drifts:
-                    eta += f" drifting {100 * np.mean(drifts):+.0f} %"
+                    eta += f" drifting {100 * drifts[0]:+.0f} %"
                 cells += [eta, cell(cases, "crystalline_fraction", 3) if cases else "—"]
             print(f"| {s:g} | " + " | ".join(cells) + " |")
 
@@ -173,9 +158,11 @@ def main():
     parser.add_argument("--campaign", default="polydispersity")
     parser.add_argument("--out", help="PNG to write")
     parser.add_argument("--table", action="store_true", help="print the Markdown tables")
+    parser.add_argument("--froth", default=DEFAULT_FROTH, help="the froth CLI whose `froth table` gives the drift test")
     args = parser.parse_args()
     db = sqlite3.connect(f"file:{args.db}?mode=ro", uri=True)
-    table = points(db, rows_of(db, args.campaign))
+    curves = froth_table("polydispersity.py", args.froth, args.db, args.campaign)["curves"]
+    table = points(rows_of(db, args.campaign), curves)
     if not table:
         sys.exit("polydispersity.py: the campaign has no cases")
     if args.out:

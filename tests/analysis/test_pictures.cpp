@@ -187,6 +187,65 @@ TEST(Pictures, TradeoffDrawsAFidelityCampaign) {
   EXPECT_NE(unknown.text.find("nope"), std::string::npos) << unknown.text;
 }
 
+// A four-case polydispersity campaign (spheres, spread 0 and 0.1, two shear rates) swept for real: the
+// table has a row per spread and a column pair per (kind, phi), numbers where cases finished, and the
+// drift mark is froth table's own, matched to the point through the curve's group keys (a radius
+// distribution is an object there: "<absent>" as a leaf).
+TEST(Pictures, PolydispersityTablesAndFigureFromACampaign) {
+  const fs::path dir = runs().root / "poly";
+  fs::create_directories(dir);
+  std::ofstream(dir / "tiny.json") << R"({"name": "tiny-poly",
+    "base": {"scene": "shear", "particles": {"kind": "sphere", "count": 60, "phi": 0.3},
+             "run": {"strain": 0.2, "dt": 0.002, "block_strain": 0.05, "steady_from": 0.0}},
+    "sweeps": [{"particles.radius": [0.5, {"distribution": "lognormal", "mean": 0.5, "sd": 0.05}],
+                "flow.shear_rate": [1, 0.5]}],
+    "replicas": 1, "fit": {"x": "particles.phi", "form": "none"}})";
+  const std::string db = (dir / "t.db").string();
+  const CommandOutput swept = run_froth("sweep " + (dir / "tiny.json").string() + " --db " + db +
+                                        " --workers 1 --threads 1 --work-dir " + (dir / "work").string());
+  ASSERT_EQ(swept.code, 0) << swept.text;
+  const fs::path image = dir / "poly.png";
+  const std::string froth = " --froth " + std::string(FROTH_BINARY);
+  const CommandOutput drawn = script("polydispersity.py", "--db " + db + " --campaign tiny-poly --table --out " +
+                                                              image.string() + froth);
+  ASSERT_EQ(drawn.code, 0) << drawn.text;
+  expect_image(image);
+  for (const char* heading : {"**shear rate 1**", "**shear rate 0.5**", "| sphere phi=0.3: eta_r | crystalline |"})
+    EXPECT_NE(drawn.text.find(heading), std::string::npos) << heading << "\n" << drawn.text;
+  for (const char* row : {"\n| 0 | ", "\n| 0.1 | "}) EXPECT_NE(drawn.text.find(row), std::string::npos) << row;
+  EXPECT_EQ(drawn.text.find("pending"), std::string::npos) << drawn.text;
+  // Every point's drift flag equals froth table's for the same point.
+  const CommandOutput table = run_froth("table tiny-poly --db " + db + " --format json");
+  ASSERT_EQ(table.code, 0) << table.text;
+  const std::size_t flagged_by_froth = [&] {
+    std::size_t n = 0;
+    for (std::size_t at = table.text.find("\"replicas_drifting\": 1"); at != std::string::npos;
+         at = table.text.find("\"replicas_drifting\": 1", at + 1))
+      ++n;
+    return n;
+  }();
+  std::size_t flagged_by_script = 0;
+  for (std::size_t at = drawn.text.find(" drifting "); at != std::string::npos; at = drawn.text.find(" drifting ", at + 1))
+    ++flagged_by_script;
+  EXPECT_EQ(flagged_by_script, flagged_by_froth) << drawn.text << table.text;
+  // The matching itself, on curves whose points drift: only the curve of the same spread and kind.
+  const CommandOutput matched = run_command(
+      python + "-c \"import sys; sys.path.insert(0, '" + analysis + "'); from polydispersity import drift_of; "
+               "curves = [{'group_keys': {'particles.kind': 'sphere', 'particles.radius': '<absent>', "
+               "'particles.radius.sd': sd, 'model.lj': None}, 'points': [{'x': 0.3, 'replicas_drifting': 1, "
+               "'drift_relative_change': change}]} for sd, change in ((0.05, -0.2), (0.1, 0.3))]; "
+               "case = {'particles': {'kind': 'sphere', 'phi': 0.3, 'radius': {'distribution': 'lognormal', "
+               "'mean': 0.5, 'sd': 0.1}}, 'model': {'lj': None}}; "
+               "assert drift_of(curves, case) == (1, 0.3), drift_of(curves, case); "
+               "case['particles']['kind'] = 'bubble'; assert drift_of(curves, case) == (0, None); "
+               "case['particles']['radius'] = 0.5; case['particles']['kind'] = 'sphere'; "
+               "assert drift_of(curves, case) == (0, None)\"");
+  EXPECT_EQ(matched.code, 0) << matched.text;
+  const CommandOutput unknown = script("polydispersity.py", "--db " + db + " --campaign nope --table" + froth);
+  EXPECT_NE(unknown.code, 0);
+  EXPECT_NE(unknown.text.find("nope"), std::string::npos) << unknown.text;
+}
+
 TEST(Pictures, FrothPlotRunsTheScriptsByName) {
   const fs::path image = runs().root / "plot-series.png";
   const CommandOutput drawn = run_froth("plot series " + runs().bubbles.string() + " --out " + image.string());

@@ -49,6 +49,18 @@ constexpr double step_seconds = 2.2e-05;     // per-step overhead (calibrate.py 
 constexpr double frame_seconds = 9e-05, frame_seconds_per_particle = 1.2e-06;  // a trajectory/checkpoint frame
 constexpr double build_us_per_particle = 18.16, build_us_per_particle_phi = 107;  // configuration built
 constexpr double cached_us_per_particle = 7.733;                                   // read from the cache
+// Mixed sizes: a step costs 1 + o0 + o1 phi + (s0 + s1 phi) (rho^3 - 1) times one size's, rho the
+// expected largest radius over the reference radius (the largest pair sizes the neighbour search and
+// the culling). Fitted 2026-12-23 to bench/cost_model/polydisperse.py (N 1000, lognormal sd/mean
+// 0.05-0.3, phi 0.3 and 0.5, engine 04f6019): within 4 % of each measured ratio.
+struct SpreadCost {
+  std::string_view kind;
+  double o0, o1, s0, s1;
+};
+constexpr SpreadCost spread_costs[] = {
+    {"bubble", 0.1372, 0.8524, -0.004471, 0.4132},
+    {"sphere", 0.03868, 0.1513, 0.01698, 0.001687},
+};
 // ---- end of the fitted table ----
 
 // Scenes that decide their own length: typical step counts (their defaults measured 2026-12-16:
@@ -94,12 +106,46 @@ double iterations_at(const Case& c, double tolerance) {
   return std::clamp(iterations, 1.0, static_cast<double>(std::max(1, c.solver.max_iterations)));
 }
 
+// The standard normal quantile, by bisection on erfc (a dry run asks for a handful).
+double normal_quantile(double p) {
+  double low = -10, high = 10;
+  for (int k = 0; k < 100; ++k) {
+    const double mid = 0.5 * (low + high);
+    (0.5 * std::erfc(-mid / std::numbers::sqrt2) < p ? low : high) = mid;
+  }
+  return 0.5 * (low + high);
+}
+
+// The expected largest radius over the reference radius: 1 for one size; a lognormal's median
+// largest of N draws (quantile 1 - ln 2 / N); a bidisperse mix's larger radius; explicit radii's.
+double largest_radius_ratio(const Case& c) {
+  const SizeDistribution& sizes = c.particles.size_distribution;
+  const double reference = c.particles.radius;
+  if (!c.particles.radii.empty())
+    return *std::max_element(c.particles.radii.begin(), c.particles.radii.end()) / reference;
+  if (sizes.kind == SizeDistributionKind::bidisperse) return sizes.radii[1] / reference;
+  if (sizes.kind != SizeDistributionKind::lognormal || sizes.sd <= 0) return 1;
+  const double variance = std::log1p(std::pow(sizes.sd / sizes.mean, 2));
+  const double count = std::max<double>(2, static_cast<double>(particle_count(c)));
+  const double z = normal_quantile(1 - std::numbers::ln2 / count);
+  return sizes.mean * std::exp(-0.5 * variance + std::sqrt(variance) * z) / reference;
+}
+
+// The cost of mixed sizes relative to one size: exactly 1 when every particle has the same radius.
+double spread_factor(const Case& c) {
+  const double rho = largest_radius_ratio(c);
+  if (rho <= 1) return 1;
+  const SpreadCost& cost = c.is_bubble() ? spread_costs[0] : spread_costs[1];
+  const double phi = volume_fraction(c);
+  return 1 + cost.o0 + cost.o1 * phi + (cost.s0 + cost.s1 * phi) * (rho * rho * rho - 1);
+}
+
 // One euler step with `iterations` per solve, microseconds per particle.
 double euler_step_microseconds(const Case& c, double iterations) {
   const StepCost& cost = step_cost(c);
   const double phi = volume_fraction(c);
   const double size = std::pow(std::max<double>(1, static_cast<double>(particle_count(c))) / 1000.0, size_exponent);
-  return (cost.e0 + cost.e1 * phi + iterations * (cost.i0 + cost.i1 * phi)) * size;
+  return (cost.e0 + cost.e1 * phi + iterations * (cost.i0 + cost.i1 * phi)) * size * spread_factor(c);
 }
 
 struct Length {

@@ -60,6 +60,35 @@ TEST(CostModel, DenserSuspensionsCostMorePerStep) {
   }
 }
 
+// bench/cost_model/polydisperse.py measured, at N 1000 (the ratio to one size): bubbles phi 0.3
+// 1.48 / 1.56 / 2.22 / 3.48 at sd/mean 0.05 / 0.1 / 0.2 / 0.3, bubbles phi 0.5 1.66 / 1.98 / 2.85 up to
+// 0.2; spheres phi 0.5 1.08 / 1.16 / 1.28 / 1.41. The model follows the spread and stays within 20 %
+// of those (its largest radius is the median largest of N draws, the runs' was seed 1's).
+TEST(CostModel, ASizeSpreadCostsWhatTheBenchMeasured) {
+  const auto spread = [](const std::string& kind, double phi, double sd_over_mean) {
+    Json user_case = shear_case(kind, phi);
+    user_case["particles"]["radius"] = {{"distribution", "lognormal"}, {"mean", 0.5}, {"sd", 0.5 * sd_over_mean}};
+    return cost_of(user_case).cpu_seconds / cost_of(shear_case(kind, phi)).cpu_seconds;
+  };
+  const struct {
+    const char* kind;
+    double phi, sd_over_mean, measured;
+  } points[] = {{"bubble", 0.3, 0.05, 1.48}, {"bubble", 0.3, 0.1, 1.56}, {"bubble", 0.3, 0.2, 2.22},
+                {"bubble", 0.3, 0.3, 3.48},  {"bubble", 0.5, 0.05, 1.66}, {"bubble", 0.5, 0.2, 2.85},
+                {"sphere", 0.5, 0.05, 1.08}, {"sphere", 0.5, 0.1, 1.16},  {"sphere", 0.5, 0.3, 1.41}};
+  for (const auto& point : points) {
+    const double ratio = spread(point.kind, point.phi, point.sd_over_mean);
+    EXPECT_NEAR(ratio / point.measured, 1.0, 0.2) << point.kind << " phi " << point.phi << " sd/mean " << point.sd_over_mean;
+  }
+  // Wider spreads and bubbles (their LJ reach scales with the pair) cost more; sd 0 is one size exactly.
+  EXPECT_GT(spread("bubble", 0.5, 0.2), spread("bubble", 0.5, 0.1));
+  EXPECT_GT(spread("bubble", 0.3, 0.2), spread("sphere", 0.3, 0.2));
+  EXPECT_DOUBLE_EQ(spread("sphere", 0.3, 0.0), 1.0);
+  Json mix = shear_case("bubble", 0.3);
+  mix["particles"]["radius"] = {{"distribution", "bidisperse"}, {"radii", {0.4, 0.8}}, {"number_fractions", {0.5, 0.5}}};
+  EXPECT_GT(cost_of(mix).cpu_seconds, cost_of(shear_case("bubble", 0.3)).cpu_seconds);
+}
+
 TEST(CostModel, MidpointCostsTwoEulerStepsAndInertialAFractionOfOne) {
   for (const char* kind : {"bubble", "sphere"}) {
     const double euler = cost_of(shear_case(kind)).cpu_seconds;

@@ -16,7 +16,13 @@ Part 3, froth only: the thread speed-up, wall time per step with 1 and 2 threads
 inertial at N = 8000 unless --threads-counts), same eta_r required (the sums are thread-count
 independent). On a shared machine the 2-thread run competes with whatever else runs: note the load.
 
+--baseline OLD_FROTH also runs an older froth's euler and inertial in every pass, right after the
+new ones, and prints new / old per pass: a before-and-after ratio measured in one run. --tolerance
+sets froth's CG tolerance (LAMMPS lubricateU keeps its own); --solver '{"preconditioner": ...}' adds
+keys to the new froth's `solver` section (not the baseline's).
+
 Usage: /usr/bin/python3 bench/speed.py [--froth build-bench/froth] [--counts 1000 8000] [--repeats 3]
+                                       [--baseline OLD_FROTH] [--tolerance 1e-4] [--solver JSON]
                                        [--scaling 1000 8000 27000] [--big] [--skip-compare] [--skip-scaling]
                                        [--threads-counts 8000] [--skip-threads]
 """
@@ -46,17 +52,29 @@ def shared_configuration(froth, work, count):
     return config, b.make_configuration(froth, PHI, count, 1, config)
 
 
-def compare_once(froth, count, work, suffix, froth_steps, lammps_u_steps, explicit_steps, froth_min_steps):
+# The froth runs of a pass: (label, which binary, integrator). The baseline's follow the new ones.
+def froth_runs(baseline):
+    runs = [("froth " + i, "new", i) for i in ("euler", "midpoint", "inertial")]
+    if baseline:
+        runs += [("baseline " + i, "baseline", i) for i in ("euler", "inertial")]
+    return runs
+
+
+def compare_once(froth, count, work, suffix, froth_steps, lammps_u_steps, explicit_steps, froth_min_steps,
+                 settings):
     """Every code once on the N-particle configuration, one after the other: the ratios of one pass."""
     config, (positions, box, radius) = shared_configuration(froth, work, count)
     runs = []
-    for integrator in ("euler", "midpoint", "inertial"):
+    for label, which, integrator in froth_runs(settings["baseline"]):
         # froth's first step carries one-off costs (first-touch page faults of the matrix, the
         # solve from zero): enough steps that they do not pass for the per-step cost.
         steps = steps_for(count, explicit_steps if integrator == "inertial" else froth_steps, froth_min_steps)
-        case = b.froth_case(config, DT, steps * DT, integrator, BLOCKS)
-        r = b.run_froth(froth, case, os.path.join(work, "N%d_froth_%s%s" % (count, integrator, suffix)))
-        r["code"] = "froth " + integrator
+        case = b.froth_case(config, DT, steps * DT, integrator, BLOCKS, tolerance=settings["tolerance"])
+        if which == "new":
+            case["solver"].update(settings["solver"])
+        binary = froth if which == "new" else settings["baseline"]
+        r = b.run_froth(binary, case, os.path.join(work, "N%d_%s%s" % (count, label.replace(" ", "_"), suffix)))
+        r["code"] = label
         runs.append(r)
     for style, base in (("lubricateU", lammps_u_steps), ("lubricate", explicit_steps)):
         steps = steps_for(count, base, 40)
@@ -69,13 +87,13 @@ def compare_once(froth, count, work, suffix, froth_steps, lammps_u_steps, explic
 TARGETS = (("LAMMPS lubricateU", "froth euler"), ("LAMMPS lubricate", "froth inertial"))
 
 
-def compare(froth, counts, work, froth_steps, lammps_u_steps, explicit_steps, froth_min_steps, repeats):
+def compare(froth, counts, work, froth_steps, lammps_u_steps, explicit_steps, froth_min_steps, repeats, settings):
     rows = []
     for repeat in range(1, repeats + 1):
         for count in counts:
             suffix = "" if repeat == 1 else "_r%d" % repeat
             runs = compare_once(froth, count, work, suffix, froth_steps, lammps_u_steps, explicit_steps,
-                                froth_min_steps)
+                                froth_min_steps, settings)
             reference = b.cost_seconds(runs[0]) / runs[0]["steps"]
             for r in runs:
                 per_step = b.cost_seconds(r) / r["steps"]
@@ -95,14 +113,16 @@ def compare(froth, counts, work, froth_steps, lammps_u_steps, explicit_steps, fr
                                                            r["seconds_per_step"], r["seconds_per_strain"],
                                                            r["ratio_to_froth_euler"],
                                                            b.eta_text(r["eta_r"], r["eta_r_stderr"])))
-    print_target_ratios(rows, counts, repeats)
+    targets = TARGETS + ((("baseline euler", "froth euler"), ("baseline inertial", "froth inertial"))
+                         if settings["baseline"] else ())
+    print_target_ratios(rows, counts, repeats, targets)
     return rows
 
 
-def print_target_ratios(rows, counts, repeats):
+def print_target_ratios(rows, counts, repeats, targets):
     """Each target ratio per pass (both codes of a ratio ran minutes apart), with the median."""
     print("\nTarget ratios, one value per pass (time per strain of the slower code / froth's):")
-    for slow, fast in TARGETS:
+    for slow, fast in targets:
         for count in counts:
             values = []
             for repeat in range(1, repeats + 1):
@@ -195,13 +215,18 @@ def main():
     p.add_argument("--skip-scaling", action="store_true")
     p.add_argument("--threads-counts", type=int, nargs="+", default=[8000])
     p.add_argument("--skip-threads", action="store_true")
+    p.add_argument("--baseline", help="an older froth CLI run beside the new one in every pass")
+    p.add_argument("--tolerance", type=float, default=1e-4, help="froth's CG tolerance (LAMMPS keeps its own)")
+    p.add_argument("--solver", default="{}", help="JSON object merged into the new froth's solver section")
     args = p.parse_args()
+    settings = {"baseline": os.path.abspath(args.baseline) if args.baseline else None,
+                "tolerance": args.tolerance, "solver": json.loads(args.solver)}
     froth = os.path.abspath(args.froth)
     os.makedirs(args.work, exist_ok=True)
     report = {"args": vars(args)}
     if not args.skip_compare:
         report["comparison"] = compare(froth, args.counts, args.work, args.froth_steps, args.lammps_u_steps,
-                                       args.explicit_steps, args.froth_min_steps, args.repeats)
+                                       args.explicit_steps, args.froth_min_steps, args.repeats, settings)
     if not args.skip_scaling:
         counts = args.scaling + ([64000] if args.big and 64000 not in args.scaling else [])
         report["scaling"] = scaling(froth, counts, args.work, args.scaling_steps)

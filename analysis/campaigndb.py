@@ -38,3 +38,9 @@ def replica_mean(cases, field):
     if len(values) > 1:
         return float(np.mean(values)), float(np.std(values, ddof=1) / math.sqrt(len(values)))
     return values[0], (cases[0]["stderr"] if field == "eta_r" else None)
+
+
+def drift_text(relative_change):
+    """' drifting N %' as the tables print it: one decimal below 10 %."""
+    percent = 100 * relative_change
+    return f" drifting {percent:+.1f} %" if abs(percent) < 9.95 else f" drifting {percent:+.0f} %"

@@ -11,7 +11,7 @@ window still trends (froth table's 1 % trend test on the block means; N the chan
 """
 import argparse
 
-from campaigndb import DEFAULT_FROTH, froth_table
+from campaigndb import DEFAULT_FROTH, drift_text, froth_table
 
 
 def cell(point):
@@ -26,8 +26,7 @@ def cell(point):
     elif missing:
         text += f" ({missing} pending)"
     if point.get("replicas_drifting") and point.get("drift_relative_change") is not None:
-        percent = 100 * point["drift_relative_change"]
-        text += f" drifting {percent:+.1f} %" if abs(percent) < 9.95 else f" drifting {percent:+.0f} %"
+        text += drift_text(point["drift_relative_change"])
     return text
 
 

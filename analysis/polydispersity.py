@@ -22,7 +22,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from campaigndb import DEFAULT_FROTH, froth_table, replica_mean  # noqa: E402
+from campaigndb import DEFAULT_FROTH, drift_text, froth_table, replica_mean  # noqa: E402
 
 def rows_of(db, campaign):
     found = db.execute("SELECT campaign_id FROM campaigns WHERE name = ?", (campaign,)).fetchone()
@@ -147,7 +147,7 @@ def print_tables(table):
                 eta = cell(cases, "eta_r", 4) if cases else "—"
                 drifts = [c["drift"] for c in cases if c["drifting"] and c["drift"] is not None]
                 if drifts:
-                    eta += f" drifting {100 * drifts[0]:+.0f} %"
+                    eta += drift_text(drifts[0])
                 cells += [eta, cell(cases, "crystalline_fraction", 3) if cases else "—"]
             print(f"| {s:g} | " + " | ".join(cells) + " |")
 

@@ -16,6 +16,24 @@ namespace froth::block_kernels {
                    double* x, double* r, double* z, int begin, int end, double* sums);           \
   template <int Dof>                                                                             \
   void invert_blocks(const double* blocks, double* inverses, unsigned char* ok, int begin, int end); \
+  template <int Dof>                                                                             \
+  void lower_solve(const SymmetricRows& a, const double* inverse_blocks, double omega, const double* v, \
+                   double* y, double* pending);                                                  \
+  template <int Dof>                                                                             \
+  void upper_solve(const SymmetricRows& a, const double* inverse_blocks, double omega, const double* v, \
+                   double* z, double* lower_product);                                            \
+  template <int Dof>                                                                             \
+  double step_rows(double alpha, const double* p, const double* q, double* x, double* r, int begin, int end); \
+  template <int Dof>                                                                             \
+  void eisenstat_backward(const SymmetricRows& a, const double* inverse_blocks, double beta, const double* z, \
+                          double* p, double* t, double* u, double* lower_t);                     \
+  template <int Dof>                                                                             \
+  double eisenstat_forward(const SymmetricRows& a, const double* inverse_blocks, const double* u, \
+                           const double* t, const double* p, double* q, double* lower_w);        \
+  template <int Dof>                                                                             \
+  void eisenstat_update(double alpha, const double* t, const double* p, const double* lower_t,  \
+                        const double* q, const double* lower_w, double* x, double* r, double* rt, \
+                        double* z, int begin, int end, double* sums);                            \
   }
 FROTH_DECLARE_KERNELS(baseline)
 FROTH_DECLARE_KERNELS(avx2)
@@ -88,6 +106,56 @@ void invert_blocks(const double* blocks, double* inverses, unsigned char* ok, in
     baseline::invert_blocks<Dof>(blocks, inverses, ok, begin, end);
 }
 
+template <int Dof>
+void lower_solve(const SymmetricRows& a, const double* inverse_blocks, double omega, const double* v, double* y,
+                 double* pending) {
+  if (avx2_selected())
+    avx2::lower_solve<Dof>(a, inverse_blocks, omega, v, y, pending);
+  else
+    baseline::lower_solve<Dof>(a, inverse_blocks, omega, v, y, pending);
+}
+
+template <int Dof>
+void upper_solve(const SymmetricRows& a, const double* inverse_blocks, double omega, const double* v, double* z,
+                 double* lower_product) {
+  if (avx2_selected())
+    avx2::upper_solve<Dof>(a, inverse_blocks, omega, v, z, lower_product);
+  else
+    baseline::upper_solve<Dof>(a, inverse_blocks, omega, v, z, lower_product);
+}
+
+template <int Dof>
+double cg_step_rows(double alpha, const double* p, const double* q, double* x, double* r, int begin, int end) {
+  return avx2_selected() ? avx2::step_rows<Dof>(alpha, p, q, x, r, begin, end)
+                         : baseline::step_rows<Dof>(alpha, p, q, x, r, begin, end);
+}
+
+template <int Dof>
+void eisenstat_backward(const SymmetricRows& a, const double* inverse_blocks, double beta, const double* z, double* p,
+                        double* t, double* u, double* lower_t) {
+  if (avx2_selected())
+    avx2::eisenstat_backward<Dof>(a, inverse_blocks, beta, z, p, t, u, lower_t);
+  else
+    baseline::eisenstat_backward<Dof>(a, inverse_blocks, beta, z, p, t, u, lower_t);
+}
+
+template <int Dof>
+double eisenstat_forward(const SymmetricRows& a, const double* inverse_blocks, const double* u, const double* t,
+                         const double* p, double* q, double* lower_w) {
+  return avx2_selected() ? avx2::eisenstat_forward<Dof>(a, inverse_blocks, u, t, p, q, lower_w)
+                         : baseline::eisenstat_forward<Dof>(a, inverse_blocks, u, t, p, q, lower_w);
+}
+
+template <int Dof>
+void eisenstat_update(double alpha, const double* t, const double* p, const double* lower_t, const double* q,
+                      const double* lower_w, double* x, double* r, double* rt, double* z, int begin, int end,
+                      double* sums) {
+  if (avx2_selected())
+    avx2::eisenstat_update<Dof>(alpha, t, p, lower_t, q, lower_w, x, r, rt, z, begin, end, sums);
+  else
+    baseline::eisenstat_update<Dof>(alpha, t, p, lower_t, q, lower_w, x, r, rt, z, begin, end, sums);
+}
+
 template void symmetric_product_rows<3>(const SymmetricRows&, const double*, double*, int, int);
 template void symmetric_product_rows<6>(const SymmetricRows&, const double*, double*, int, int);
 template void symmetric_product_scatter<3>(const SymmetricRows&, const double*, double*);
@@ -96,6 +164,24 @@ template void block_diagonal_product<3>(const double*, const double*, double*, i
 template void block_diagonal_product<6>(const double*, const double*, double*, int, int);
 template void invert_blocks<3>(const double*, double*, unsigned char*, int, int);
 template void invert_blocks<6>(const double*, double*, unsigned char*, int, int);
+template void lower_solve<3>(const SymmetricRows&, const double*, double, const double*, double*, double*);
+template void lower_solve<6>(const SymmetricRows&, const double*, double, const double*, double*, double*);
+template void upper_solve<3>(const SymmetricRows&, const double*, double, const double*, double*, double*);
+template void upper_solve<6>(const SymmetricRows&, const double*, double, const double*, double*, double*);
+template double cg_step_rows<3>(double, const double*, const double*, double*, double*, int, int);
+template double cg_step_rows<6>(double, const double*, const double*, double*, double*, int, int);
+template void eisenstat_backward<3>(const SymmetricRows&, const double*, double, const double*, double*, double*,
+                                   double*, double*);
+template void eisenstat_backward<6>(const SymmetricRows&, const double*, double, const double*, double*, double*,
+                                   double*, double*);
+template double eisenstat_forward<3>(const SymmetricRows&, const double*, const double*, const double*, const double*,
+                                     double*, double*);
+template double eisenstat_forward<6>(const SymmetricRows&, const double*, const double*, const double*, const double*,
+                                     double*, double*);
+template void eisenstat_update<3>(double, const double*, const double*, const double*, const double*, const double*,
+                                  double*, double*, double*, double*, int, int, double*);
+template void eisenstat_update<6>(double, const double*, const double*, const double*, const double*, const double*,
+                                  double*, double*, double*, double*, int, int, double*);
 template void cg_update_rows<3>(const double*, double, const double*, const double*, double*, double*, double*, int,
                                 int, double[2]);
 template void cg_update_rows<6>(const double*, double, const double*, const double*, double*, double*, double*, int,

@@ -39,6 +39,38 @@ template <int Dof>
 void cg_update_rows(const double* inverse_blocks, double alpha, const double* p, const double* q, double* x,
                     double* r, double* z, int begin, int end, double sums[2]);
 
+// The SSOR preconditioner's triangular sweeps with P = D / omega + L, one thread, rows in order (so
+// the bits do not depend on the thread count); inverse_blocks are the diagonal blocks' (pseudo-)
+// inverses B_i. Forward: y = P^-1 v (y_i = omega B_i (v_i - (L y)_i)), and pending = L y on return
+// (scratch of the vector's size). Backward: z = P^-T v (z_i = omega B_i (v_i - (L^T z)_i)), and,
+// unless lower_product is null, lower_product = L z.
+template <int Dof>
+void lower_solve(const SymmetricRows& a, const double* inverse_blocks, double omega, const double* v, double* y,
+                 double* pending);
+template <int Dof>
+void upper_solve(const SymmetricRows& a, const double* inverse_blocks, double omega, const double* v, double* z,
+                 double* lower_product);
+
+// Eisenstat's CG for SSOR at omega 1 (P = D + L; conjugate_gradient.cpp), one thread, rows in order.
+// Backward: p = z + beta p (p = z at beta 0), t = P^-T p, u = p - D t (= L^T t), lower_t = L t.
+// Forward: q = t + P^-1 u, lower_w = L P^-1 u; returns p . q in row order.
+// Update on rows [begin, end): x += alpha t, r -= alpha (p + lower_t), rt -= alpha q,
+// z -= alpha (p - lower_w); sums = {r . r, rt . z}.
+template <int Dof>
+void eisenstat_backward(const SymmetricRows& a, const double* inverse_blocks, double beta, const double* z, double* p,
+                        double* t, double* u, double* lower_t);
+template <int Dof>
+double eisenstat_forward(const SymmetricRows& a, const double* inverse_blocks, const double* u, const double* t,
+                         const double* p, double* q, double* lower_w);
+template <int Dof>
+void eisenstat_update(double alpha, const double* t, const double* p, const double* lower_t, const double* q,
+                      const double* lower_w, double* x, double* r, double* rt, double* z, int begin, int end,
+                      double* sums);
+
+// x += alpha p, r -= alpha q on rows [begin, end); returns r . r over them in row order.
+template <int Dof>
+double cg_step_rows(double alpha, const double* p, const double* q, double* x, double* r, int begin, int end);
+
 // inverses_i = blocks_i^-1 for symmetric positive definite blocks [begin, end), through Cholesky
 // factors; ok_i = 0 where a pivot is not positive or the pivots' spread flags a numerically singular
 // block (inverses_i is then meaningless: the caller inverts it another way).

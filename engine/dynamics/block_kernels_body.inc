@@ -100,6 +100,53 @@ void diagonal_product(const double* blocks, const double* x, double* y, int begi
   }
 }
 
+// The SSOR preconditioner's sweeps over the stored blocks with P = D / omega + L (L: the blocks
+// below the diagonal, the transposes of the stored (c, i)), each row in order, on one thread: the
+// order is the particle order, so the bits do not depend on the thread count.
+//
+// Forward: y = P^-1 v, y_i = omega B_i (v_i - sum_c<i A_ci^T y_c) with B_i the diagonal block's
+// (pseudo-)inverse. Row i's lower sum is scattered from the rows before it (each stored block read
+// once, in storage order) into `pending`, which ends as L y.
+template <int Dof>
+void lower_solve(const SymmetricRows& a, const double* inverse_blocks, double omega, const double* v, double* y,
+                 double* pending) {
+  constexpr int size = Dof * Dof;
+  for (int e = 0; e < Dof * a.rows; ++e) pending[e] = 0.0;
+  for (int i = 0; i < a.rows; ++i) {
+    double rest[Dof], solved[Dof] = {};
+    for (int e = 0; e < Dof; ++e) rest[e] = v[Dof * i + e] - pending[Dof * i + e];
+    add_block_product<Dof>(inverse_blocks + size * i, rest, solved);
+    double* y_i = y + Dof * i;
+    for (int e = 0; e < Dof; ++e) y_i[e] = omega * solved[e];
+    for (int k = a.upper_start[i]; k < a.upper_start[i + 1]; ++k)
+      add_transposed_product<Dof>(a.upper + size * k, y_i, pending + Dof * a.upper_column[k]);
+  }
+}
+
+// Backward: z = P^-T v, z_i = omega B_i (v_i - sum_j>i A_ij z_j), rows from the last, each row
+// gathering its stored blocks in storage order. With `lower_product`, also L z (each block, once
+// loaded, scattered transposed once z_i is known: Eisenstat's CG needs it for the true residual).
+template <int Dof>
+void upper_solve(const SymmetricRows& a, const double* inverse_blocks, double omega, const double* v, double* z,
+                 double* lower_product) {
+  constexpr int size = Dof * Dof;
+  if (lower_product != nullptr)
+    for (int e = 0; e < Dof * a.rows; ++e) lower_product[e] = 0.0;
+  for (int i = a.rows - 1; i >= 0; --i) {
+    double sum[Dof] = {};
+    for (int k = a.upper_start[i]; k < a.upper_start[i + 1]; ++k)
+      add_block_product<Dof>(a.upper + size * k, z + Dof * a.upper_column[k], sum);
+    double rest[Dof], solved[Dof] = {};
+    for (int e = 0; e < Dof; ++e) rest[e] = v[Dof * i + e] - sum[e];
+    add_block_product<Dof>(inverse_blocks + size * i, rest, solved);
+    double* z_i = z + Dof * i;
+    for (int e = 0; e < Dof; ++e) z_i[e] = omega * solved[e];
+    if (lower_product == nullptr) continue;
+    for (int k = a.upper_start[i]; k < a.upper_start[i + 1]; ++k)
+      add_transposed_product<Dof>(a.upper + size * k, z_i, lower_product + Dof * a.upper_column[k]);
+  }
+}
+
 // a . b over one particle's unknowns, summed pairwise.
 template <int Dof>
 inline double block_dot(const double* __restrict a, const double* __restrict b) {
@@ -127,6 +174,101 @@ void update_rows(const double* inverse_blocks, double alpha, const double* p, co
     for (int e = 0; e < Dof; ++e) z_i[e] = preconditioned[e];
     rr = rr + block_dot<Dof>(r_i, r_i);
     rz = rz + block_dot<Dof>(r_i, preconditioned);
+  }
+  sums[0] = rr;
+  sums[1] = rz;
+}
+
+// x += alpha p, r -= alpha q on rows [begin, end); returns r . r over these rows in row order (the
+// preconditioner is applied afterwards, when it is not block-diagonal).
+template <int Dof>
+double step_rows(double alpha, const double* p, const double* q, double* x, double* r, int begin, int end) {
+  double rr = 0.0;
+  for (int i = begin; i < end; ++i) {
+    double* x_i = x + Dof * i;
+    double* r_i = r + Dof * i;
+    for (int e = 0; e < Dof; ++e) {
+      x_i[e] = x_i[e] + alpha * p[Dof * i + e];
+      r_i[e] = r_i[e] - alpha * q[Dof * i + e];
+    }
+    rr = rr + block_dot<Dof>(r_i, r_i);
+  }
+  return rr;
+}
+
+// Eisenstat's CG for SSOR at omega 1 (P = D + L, A = P + P^T - D; conjugate_gradient.cpp). Every
+// product with D comes out of the sweeps: a row solved as t_i = B_i (p_i - s_i) has D_i t_i = p_i - s_i.
+//
+// Backward sweep, rows from the last: p = z + beta p (p = z when beta is 0), t = P^-T p; u = p - D t,
+// which is the row's gathered sum (L^T t)_i; lower_t = L t, scattered once t_i is known.
+template <int Dof>
+void eisenstat_backward(const SymmetricRows& a, const double* __restrict inverse_blocks, double beta,
+                        const double* __restrict z, double* __restrict p, double* __restrict t, double* __restrict u,
+                        double* __restrict lower_t) {
+  constexpr int size = Dof * Dof;
+  for (int e = 0; e < Dof * a.rows; ++e) lower_t[e] = 0.0;
+  if (beta == 0.0)
+    for (int e = 0; e < Dof * a.rows; ++e) p[e] = z[e];
+  else
+    for (int e = 0; e < Dof * a.rows; ++e) p[e] = z[e] + beta * p[e];
+  for (int i = a.rows - 1; i >= 0; --i) {
+    const double* p_i = p + Dof * i;
+    double sum[Dof] = {};
+    for (int k = a.upper_start[i]; k < a.upper_start[i + 1]; ++k)
+      add_block_product<Dof>(a.upper + size * k, t + Dof * a.upper_column[k], sum);
+    double rest[Dof], solved[Dof] = {};
+    for (int e = 0; e < Dof; ++e) rest[e] = p_i[e] - sum[e];
+    add_block_product<Dof>(inverse_blocks + size * i, rest, solved);
+    double* t_i = t + Dof * i;
+    for (int e = 0; e < Dof; ++e) {
+      t_i[e] = solved[e];
+      u[Dof * i + e] = sum[e];
+    }
+    for (int k = a.upper_start[i]; k < a.upper_start[i + 1]; ++k)
+      add_transposed_product<Dof>(a.upper + size * k, t_i, lower_t + Dof * a.upper_column[k]);
+  }
+}
+
+// Forward sweep, rows in order: w = P^-1 u, q = t + w (the transformed operator applied to p),
+// lower_w = L w; returns p . q summed in row order.
+template <int Dof>
+double eisenstat_forward(const SymmetricRows& a, const double* __restrict inverse_blocks, const double* __restrict u,
+                         const double* __restrict t, const double* __restrict p, double* __restrict q,
+                         double* __restrict lower_w) {
+  constexpr int size = Dof * Dof;
+  for (int e = 0; e < Dof * a.rows; ++e) lower_w[e] = 0.0;
+  double pq = 0.0;
+  for (int i = 0; i < a.rows; ++i) {
+    double rest[Dof], w[Dof] = {};
+    for (int e = 0; e < Dof; ++e) rest[e] = u[Dof * i + e] - lower_w[Dof * i + e];
+    add_block_product<Dof>(inverse_blocks + size * i, rest, w);
+    double* q_i = q + Dof * i;
+    for (int e = 0; e < Dof; ++e) q_i[e] = t[Dof * i + e] + w[e];
+    pq = pq + block_dot<Dof>(p + Dof * i, q_i);
+    for (int k = a.upper_start[i]; k < a.upper_start[i + 1]; ++k)
+      add_transposed_product<Dof>(a.upper + size * k, w, lower_w + Dof * a.upper_column[k]);
+  }
+  return pq;
+}
+
+// The update on rows [begin, end): x += alpha t, r -= alpha (p + lower_t) (A t = p + L t), the
+// transformed residual rt -= alpha q and z = D rt as z -= alpha (p - lower_w) (D q = p - L w);
+// sums = {r . r, rt . z} over these rows in row order.
+template <int Dof>
+void eisenstat_update(double alpha, const double* __restrict t, const double* __restrict p,
+                      const double* __restrict lower_t, const double* __restrict q, const double* __restrict lower_w,
+                      double* __restrict x, double* __restrict r, double* __restrict rt, double* __restrict z, int begin,
+                      int end, double* sums) {
+  double rr = 0.0, rz = 0.0;
+  for (int i = begin; i < end; ++i) {
+    for (int e = Dof * i; e < Dof * (i + 1); ++e) {
+      x[e] = x[e] + alpha * t[e];
+      r[e] = r[e] - alpha * (p[e] + lower_t[e]);
+      rt[e] = rt[e] - alpha * q[e];
+      z[e] = z[e] - alpha * (p[e] - lower_w[e]);
+    }
+    rr = rr + block_dot<Dof>(r + Dof * i, r + Dof * i);
+    rz = rz + block_dot<Dof>(rt + Dof * i, z + Dof * i);
   }
   sums[0] = rr;
   sums[1] = rz;
@@ -224,3 +366,21 @@ template void update_rows<6>(const double*, double, const double*, const double*
                              double*);
 template void invert_blocks<3>(const double*, double*, unsigned char*, int, int);
 template void invert_blocks<6>(const double*, double*, unsigned char*, int, int);
+template void lower_solve<3>(const SymmetricRows&, const double*, double, const double*, double*, double*);
+template void lower_solve<6>(const SymmetricRows&, const double*, double, const double*, double*, double*);
+template void upper_solve<3>(const SymmetricRows&, const double*, double, const double*, double*, double*);
+template void upper_solve<6>(const SymmetricRows&, const double*, double, const double*, double*, double*);
+template void eisenstat_backward<3>(const SymmetricRows&, const double*, double, const double*, double*, double*,
+                                   double*, double*);
+template void eisenstat_backward<6>(const SymmetricRows&, const double*, double, const double*, double*, double*,
+                                   double*, double*);
+template double eisenstat_forward<3>(const SymmetricRows&, const double*, const double*, const double*, const double*,
+                                     double*, double*);
+template double eisenstat_forward<6>(const SymmetricRows&, const double*, const double*, const double*, const double*,
+                                     double*, double*);
+template void eisenstat_update<3>(double, const double*, const double*, const double*, const double*, const double*,
+                                  double*, double*, double*, double*, int, int, double*);
+template void eisenstat_update<6>(double, const double*, const double*, const double*, const double*, const double*,
+                                  double*, double*, double*, double*, int, int, double*);
+template double step_rows<3>(double, const double*, const double*, double*, double*, int, int);
+template double step_rows<6>(double, const double*, const double*, double*, double*, int, int);

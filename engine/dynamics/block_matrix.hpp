@@ -91,7 +91,7 @@ class BlockSparseMatrix {
 
   std::size_t stored_blocks() const { return diagonal_.size() + upper_.size(); }
 
- private:
+  // The raw layout the kernels read (valid until the next set_pattern).
   block_kernels::SymmetricRows layout() const {
     return {rows_,
             diagonal_.empty() ? nullptr : diagonal_.front().data(),
@@ -104,6 +104,7 @@ class BlockSparseMatrix {
             mirrored_ && !lower_.empty() ? lower_.front().data() : nullptr};
   }
 
+ private:
   int rows_ = 0;
   std::vector<Block> diagonal_;
   std::vector<Block> upper_;

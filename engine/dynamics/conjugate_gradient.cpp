@@ -56,10 +56,67 @@ void ConjugateGradient<Dof>::prepare(const BlockSparseMatrix<Dof>& matrix) {
     for (int i = begin; i < end; ++i)
       if (!invertible_[i]) inverse_diagonal_[i] = pseudo_inverse(matrix.diagonal(i));
   });
+  all_invertible_ = std::all_of(invertible_.begin(), invertible_.end(), [](unsigned char ok) { return ok != 0; });
+}
+
+// PCG with M = P D^-1 P^T (SSOR at omega 1: P = D + L, A = P + P^T - D) is CG on A^ = P^-1 A P^-T
+// with the inner preconditioner D, and A^ p = t + P^-1 (p - D t) with t = P^-T p: one backward and one
+// forward sweep. x follows from x += alpha t (x = P^-T x^), and the true residual r = b - A x from
+// A t = p + L t, with L t scattered by the backward sweep: the stopping rule reads the same residual
+// as block Jacobi's. z = D r^ is carried by the same recursion (D q = p - L w).
+template <int Dof>
+void ConjugateGradient<Dof>::solve_eisenstat(const BlockSparseMatrix<Dof>& matrix, const Eigen::VectorXd& b,
+                                             Eigen::VectorXd& x, double b_norm, double tolerance, int max_iterations,
+                                             SolveReport& report) {
+  const block_kernels::SymmetricRows rows = matrix.layout();
+  const double* inverses = inverse_diagonal_.front().data();
+  const int n = matrix.block_rows();
+  const int chunks = (n + update_chunk - 1) / update_chunk;
+  chunk_sums_.resize(2 * chunks);
+  constexpr int max_restarts = 4;
+  for (int restart = 0;; ++restart) {
+    matrix.multiply(x, q_);
+    r_ = b - q_;
+    double r_norm = std::sqrt(deterministic_dot(r_, r_));
+    report.relative_residual = r_norm / b_norm;
+    if (!std::isfinite(r_norm) || report.relative_residual <= tolerance || report.iterations >= max_iterations ||
+        restart == max_restarts)
+      break;
+    // r^ = P^-1 r, and z = D r^ = r - L r^.
+    block_kernels::lower_solve<Dof>(rows, inverses, 1.0, r_.data(), transformed_r_.data(), lower_w_.data());
+    z_ = r_ - lower_w_;
+    double rz = deterministic_dot(transformed_r_, z_);
+    double beta = 0.0;
+    while (r_norm / b_norm > tolerance && report.iterations < max_iterations) {
+      block_kernels::eisenstat_backward<Dof>(rows, inverses, beta, z_.data(), p_.data(), t_.data(), u_.data(),
+                                             lower_t_.data());
+      const double pq =
+          block_kernels::eisenstat_forward<Dof>(rows, inverses, u_.data(), t_.data(), p_.data(), q_.data(),
+                                                lower_w_.data());
+      if (!std::isfinite(pq) || pq <= 0) break;
+      const double alpha = rz / pq;
+      for_each_chunk(n, update_chunk, [&](int c, int begin, int end) {
+        block_kernels::eisenstat_update<Dof>(alpha, t_.data(), p_.data(), lower_t_.data(), q_.data(), lower_w_.data(),
+                                             x.data(), r_.data(), transformed_r_.data(), z_.data(), begin, end,
+                                             &chunk_sums_[2 * c]);
+      });
+      double rr = 0, rz_next = 0;
+      for (int c = 0; c < chunks; ++c) {
+        rr += chunk_sums_[2 * c];
+        rz_next += chunk_sums_[2 * c + 1];
+      }
+      r_norm = std::sqrt(rr);
+      beta = rz_next / rz;
+      rz = rz_next;
+      ++report.iterations;
+    }
+  }
 }
 
 template <int Dof>
-void ConjugateGradient<Dof>::precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z) const {
+void ConjugateGradient<Dof>::precondition(const BlockSparseMatrix<Dof>& matrix, const Eigen::VectorXd& r,
+                                          Eigen::VectorXd& z) {
+  if (kind_ == Preconditioner::ssor) return ssor(matrix, r, z);
   z.resize(r.size());
   const int n = static_cast<int>(inverse_diagonal_.size());
   if (n == 0) return;
@@ -69,14 +126,43 @@ void ConjugateGradient<Dof>::precondition(const Eigen::VectorXd& r, Eigen::Vecto
   });
 }
 
+// z = P^-T (D/omega) P^-1 r. With the exact block inverses (D/omega) P^-1 r is r - L P^-1 r, but a
+// pseudo-inverted block breaks that identity and with it the symmetry: the middle factor is applied
+// as written.
 template <int Dof>
-std::pair<double, double> ConjugateGradient<Dof>::update(double alpha, Eigen::VectorXd& x) {
+void ConjugateGradient<Dof>::ssor(const BlockSparseMatrix<Dof>& matrix, const Eigen::VectorXd& r,
+                                  Eigen::VectorXd& z) {
+  const int n = matrix.block_rows();
+  z.resize(r.size());
+  sweep_.resize(r.size());
+  pending_.resize(r.size());
+  if (n == 0) return;
+  const block_kernels::SymmetricRows rows = matrix.layout();
+  const double* inverses = inverse_diagonal_.front().data();
+  block_kernels::lower_solve<Dof>(rows, inverses, omega_, r.data(), sweep_.data(), pending_.data());
+  block_kernels::block_diagonal_product<Dof>(rows.diagonal, sweep_.data(), pending_.data(), 0, n);
+  if (omega_ != 1.0) pending_ /= omega_;
+  block_kernels::upper_solve<Dof>(rows, inverses, omega_, pending_.data(), z.data(), nullptr);
+}
+
+template <int Dof>
+std::pair<double, double> ConjugateGradient<Dof>::update(const BlockSparseMatrix<Dof>& matrix, double alpha,
+                                                         Eigen::VectorXd& x) {
   // One pass instead of five over the vectors; the chunks' sums are added in chunk order, so the
   // result does not depend on the thread count.
   const int n = static_cast<int>(inverse_diagonal_.size());
   z_.resize(r_.size());
   const int chunks = (n + update_chunk - 1) / update_chunk;
   chunk_sums_.resize(2 * chunks);
+  if (kind_ == Preconditioner::ssor) {
+    for_each_chunk(n, update_chunk, [&](int c, int begin, int end) {
+      chunk_sums_[c] = block_kernels::cg_step_rows<Dof>(alpha, p_.data(), q_.data(), x.data(), r_.data(), begin, end);
+    });
+    double rr = 0;
+    for (int c = 0; c < chunks; ++c) rr += chunk_sums_[c];
+    ssor(matrix, r_, z_);
+    return {rr, deterministic_dot(r_, z_)};
+  }
   const double* blocks = n > 0 ? inverse_diagonal_.front().data() : nullptr;
   for_each_chunk(n, update_chunk, [&](int c, int begin, int end) {
     block_kernels::cg_update_rows<Dof>(blocks, alpha, p_.data(), q_.data(), x.data(), r_.data(), z_.data(), begin,
@@ -117,6 +203,14 @@ SolveReport ConjugateGradient<Dof>::solve(const BlockSparseMatrix<Dof>& matrix, 
   // The recursive residual drifts from the true one: restart from the current x until the true
   // residual meets the tolerance (rarely more than once). The last true residual is the reported one,
   // so a converged solve costs its iterations plus two products.
+  if (kind_ == Preconditioner::ssor && eisenstat_ && omega_ == 1.0 && all_invertible_ && matrix.block_rows() > 0) {
+    const Eigen::Index size = b.size();
+    for (Eigen::VectorXd* v : {&transformed_r_, &t_, &u_, &lower_t_, &lower_w_, &z_, &p_, &q_}) v->resize(size);
+    solve_eisenstat(matrix, b, x, b_norm, tolerance, max_iterations, report);
+    report.finite = std::isfinite(report.relative_residual) && x.allFinite();
+    report.converged = report.finite && report.relative_residual <= tolerance;
+    return report;
+  }
   constexpr int max_restarts = 4;
   for (int restart = 0;; ++restart) {
     matrix.multiply(x, q_);
@@ -126,7 +220,7 @@ SolveReport ConjugateGradient<Dof>::solve(const BlockSparseMatrix<Dof>& matrix, 
     if (!std::isfinite(r_norm) || report.relative_residual <= tolerance || report.iterations >= max_iterations ||
         restart == max_restarts)
       break;
-    precondition(r_, z_);
+    precondition(matrix, r_, z_);
     p_ = z_;
     double rz = deterministic_dot(r_, z_);
     while (r_norm / b_norm > tolerance && report.iterations < max_iterations) {
@@ -134,7 +228,7 @@ SolveReport ConjugateGradient<Dof>::solve(const BlockSparseMatrix<Dof>& matrix, 
       const double pq = deterministic_dot(p_, q_);
       if (!std::isfinite(pq) || pq <= 0) break;
       const double alpha = rz / pq;
-      const auto [rr, rz_next] = update(alpha, x);
+      const auto [rr, rz_next] = update(matrix, alpha, x);
       r_norm = std::sqrt(rr);
       update_direction(rz_next / rz);
       rz = rz_next;

@@ -1,7 +1,8 @@
 #pragma once
-// Block-Jacobi preconditioned conjugate gradients for the symmetric positive definite FLD system.
-// Dot products are summed over fixed chunks in a fixed order, so results do not depend on the
-// thread count.
+// Preconditioned conjugate gradients for the symmetric positive definite FLD system, with the
+// block-Jacobi preconditioner (the default) or block SSOR (symmetric block Gauss-Seidel sweeps).
+// Dot products are summed over fixed chunks in a fixed order and the SSOR sweeps run in particle
+// order on one thread, so results do not depend on the thread count.
 #include <Eigen/Core>
 #include <utility>
 #include <vector>
@@ -17,9 +18,23 @@ struct SolveReport {
   bool finite = true;
 };
 
+// M^-1 of the preconditioned CG. block_jacobi: the diagonal blocks' inverses. ssor: M = P (D/omega)^-1
+// P^T with P = D/omega + L, applied by a forward and a backward block sweep (symmetric for any omega
+// in (0, 2), and positive definite with A).
+enum class Preconditioner { block_jacobi, ssor };
+
 template <int Dof>
 class ConjugateGradient {
  public:
+  // `eisenstat` false: SSOR by its explicit M^-1 even when Eisenstat's form applies (it is taken
+  // otherwise at omega 1 whenever every diagonal block has an exact inverse); for tests and
+  // measurements.
+  void set_preconditioner(Preconditioner kind, double omega = 1.0, bool eisenstat = true) {
+    kind_ = kind;
+    omega_ = omega;
+    eisenstat_ = eisenstat;
+  }
+  Preconditioner preconditioner() const { return kind_; }
   // Factorises the diagonal blocks for the preconditioner; call after each assembly.
   void prepare(const BlockSparseMatrix<Dof>& matrix);
   // Solves A x = b starting from x (the warm start). |A x - b| / |b| <= tolerance on return if converged.
@@ -27,14 +42,26 @@ class ConjugateGradient {
                     double tolerance, int max_iterations);
 
  private:
-  void precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z) const;
+  // SSOR at omega 1 with exact diagonal inverses, by Eisenstat's trick: CG on P^-1 A P^-T, whose
+  // product costs one backward and one forward sweep (each stored block read twice, where the plain
+  // product and the two sweeps of M^-1 read it three times).
+  void solve_eisenstat(const BlockSparseMatrix<Dof>& matrix, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+                       double b_norm, double tolerance, int max_iterations, SolveReport& report);
+  void precondition(const BlockSparseMatrix<Dof>& matrix, const Eigen::VectorXd& r, Eigen::VectorXd& z);
+  void ssor(const BlockSparseMatrix<Dof>& matrix, const Eigen::VectorXd& r, Eigen::VectorXd& z);
   // x += alpha p, r -= alpha q, z = M^-1 r; returns {r . r, r . z}.
-  std::pair<double, double> update(double alpha, Eigen::VectorXd& x);
+  std::pair<double, double> update(const BlockSparseMatrix<Dof>& matrix, double alpha, Eigen::VectorXd& x);
   void update_direction(double beta);  // p = z + beta p
   static constexpr int update_chunk = 512;  // particles per parallel range and partial sum
   std::vector<Eigen::Matrix<double, Dof, Dof>> inverse_diagonal_;
   std::vector<unsigned char> invertible_;  // per block: Cholesky succeeded
+  Preconditioner kind_ = Preconditioner::block_jacobi;
+  double omega_ = 1.0;
+  bool eisenstat_ = true;
   Eigen::VectorXd r_, z_, p_, q_;
+  bool all_invertible_ = true;  // every diagonal block had its Cholesky inverse: Eisenstat's form applies
+  Eigen::VectorXd sweep_, pending_;  // SSOR scratch
+  Eigen::VectorXd transformed_r_, t_, u_, lower_t_, lower_w_;  // Eisenstat's CG
   std::vector<double> chunk_sums_;
 };
 

@@ -139,18 +139,23 @@ TEST(BlockSparseMatrix, BaselineAndAvx2PreconditionersGiveTheSameSolve) {
   RandomSystem<6> s(300, 31);
   for (int i = 0; i < 300; ++i) s.matrix.diagonal(i) = 40.0 * Eigen::Matrix<double, 6, 6>::Identity();
   for (std::size_t k = 0; k < s.pairs.size(); ++k) s.matrix.set_pair_block(k, 0.5 * s.matrix.upper(k));
-  Eigen::VectorXd fast, slow;
-  for (bool baseline : {false, true}) {
-    block_kernels::use_baseline(baseline);
-    ConjugateGradient<6> cg;
-    cg.prepare(s.matrix);
-    Eigen::VectorXd x;
-    const SolveReport report = cg.solve(s.matrix, s.x, x, 1e-10, 500);
-    ASSERT_TRUE(report.converged);
-    (baseline ? slow : fast) = x;
+  // Block Jacobi, SSOR by Eisenstat's form and SSOR by its explicit sweeps.
+  for (const auto& [kind, eisenstat] : {std::pair{Preconditioner::block_jacobi, true},
+                                        std::pair{Preconditioner::ssor, true}, std::pair{Preconditioner::ssor, false}}) {
+    Eigen::VectorXd fast, slow;
+    for (bool baseline : {false, true}) {
+      block_kernels::use_baseline(baseline);
+      ConjugateGradient<6> cg;
+      cg.set_preconditioner(kind, 1.0, eisenstat);
+      cg.prepare(s.matrix);
+      Eigen::VectorXd x;
+      const SolveReport report = cg.solve(s.matrix, s.x, x, 1e-10, 500);
+      ASSERT_TRUE(report.converged);
+      (baseline ? slow : fast) = x;
+    }
+    block_kernels::use_baseline(false);
+    EXPECT_TRUE(same_bits(fast, slow)) << (kind == Preconditioner::ssor) << eisenstat;
   }
-  block_kernels::use_baseline(false);
-  EXPECT_TRUE(same_bits(fast, slow));
 }
 
 template <int Dof>

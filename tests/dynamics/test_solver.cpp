@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <set>
 
 #include "engine/dynamics/block_matrix.hpp"
 #include "engine/dynamics/conjugate_gradient.hpp"
@@ -125,4 +126,130 @@ TEST(ConjugateGradient, SingularButConsistentPairSystemSolves) {
   ASSERT_TRUE(report.converged) << report.relative_residual;
   // Relative normal velocity = f / a_sq with f the load on each body (physics.md 10: dh/dt = -f / a_sq).
   EXPECT_NEAR(n.dot(x.segment<3>(0) - x.segment<3>(3)), 1.0 / 7.5, 1e-10);
+}
+
+namespace {
+
+// An FLD-like system on a random pattern: each pair adds a rank-one squeeze c n n^T (and a weaker
+// isotropic part) to both diagonal blocks and subtracts it from the coupling; a unit drag on every
+// diagonal. Symmetric positive definite, and not diagonally dominant for strong pairs.
+BlockSparseMatrix<6> fld_like_matrix(int n, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<int> partner(0, n - 1);
+  std::lognormal_distribution<double> strength(2.0, 1.5);
+  std::normal_distribution<double> g;
+  std::set<std::pair<int, int>> unique;
+  for (int i = 0; i < n; ++i)
+    for (int m = 0; m < 3; ++m) {
+      const int j = partner(rng);
+      if (j != i) unique.insert({std::min(i, j), std::max(i, j)});
+    }
+  std::vector<PairIndex> pairs;
+  for (const auto& [i, j] : unique) pairs.push_back({i, j});
+  BlockSparseMatrix<6> m;
+  m.set_pattern(n, pairs);
+  using Block = Eigen::Matrix<double, 6, 6>;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    Eigen::Matrix<double, 6, 1> v;
+    for (int e = 0; e < 6; ++e) v(e) = g(rng);
+    v.normalize();
+    const Block block = strength(rng) * v * v.transpose() + 0.1 * Block::Identity();
+    m.set_pair_block(k, -block);
+    m.diagonal(pairs[k].i) += block;
+    m.diagonal(pairs[k].j) += block;
+  }
+  for (int i = 0; i < n; ++i) m.diagonal(i) += Block::Identity();
+  return m;
+}
+
+template <int Dof>
+Eigen::VectorXd residual_of(const BlockSparseMatrix<Dof>& m, const Eigen::VectorXd& x, const Eigen::VectorXd& b) {
+  Eigen::VectorXd ax;
+  m.multiply(x, ax);
+  return ax - b;
+}
+
+}  // namespace
+
+TEST(SsorPreconditioner, ReachesTheTrueResidualInFewerIterationsThanBlockJacobi) {
+  const auto m = fld_like_matrix(500, 12);
+  const Eigen::VectorXd b = random_vector(3000, 13);
+  ConjugateGradient<6> jacobi, ssor;
+  ssor.set_preconditioner(Preconditioner::ssor);
+  jacobi.prepare(m);
+  ssor.prepare(m);
+  Eigen::VectorXd x_jacobi, x_ssor;
+  const SolveReport by_jacobi = jacobi.solve(m, b, x_jacobi, 1e-8, 5000);
+  const SolveReport by_ssor = ssor.solve(m, b, x_ssor, 1e-8, 5000);
+  ASSERT_TRUE(by_jacobi.converged && by_ssor.converged);
+  const double true_residual = residual_of(m, x_ssor, b).norm() / b.norm();
+  EXPECT_LE(true_residual, 1e-8);
+  EXPECT_NEAR(by_ssor.relative_residual, true_residual, 1e-12);
+  EXPECT_LT(by_ssor.iterations, by_jacobi.iterations * 3 / 4) << by_ssor.iterations << " vs " << by_jacobi.iterations;
+  EXPECT_LE((x_ssor - x_jacobi).norm(), 1e-6 * x_jacobi.norm());
+}
+
+// Eisenstat's form is the same preconditioned CG in exact arithmetic as the explicit M^-1 (forward
+// sweep, diagonal, backward sweep): the same iterations to rounding, and both meet the tolerance.
+TEST(SsorPreconditioner, EisenstatFormAndExplicitFormAgree) {
+  for (const double omega : {1.0, 1.4}) {
+    const auto m = fld_like_matrix(400, 21);
+    const Eigen::VectorXd b = random_vector(2400, 22);
+    ConjugateGradient<6> eisenstat, plain;
+    eisenstat.set_preconditioner(Preconditioner::ssor, omega, true);
+    plain.set_preconditioner(Preconditioner::ssor, omega, false);
+    eisenstat.prepare(m);
+    plain.prepare(m);
+    Eigen::VectorXd x_eisenstat, x_plain;
+    const SolveReport a = eisenstat.solve(m, b, x_eisenstat, 1e-9, 5000);
+    const SolveReport p = plain.solve(m, b, x_plain, 1e-9, 5000);
+    ASSERT_TRUE(a.converged && p.converged) << omega;
+    EXPECT_LE(std::abs(a.iterations - p.iterations), 1) << omega << ": " << a.iterations << " vs " << p.iterations;
+    EXPECT_LE(residual_of(m, x_eisenstat, b).norm() / b.norm(), 1e-9) << omega;
+    EXPECT_LE((x_eisenstat - x_plain).norm(), 1e-7 * x_plain.norm()) << omega;
+  }
+}
+
+// A singular diagonal block (no far field) has no exact inverse: SSOR falls back to its explicit
+// form with the pseudo-inverse, which stays symmetric, and the consistent system still solves.
+TEST(SsorPreconditioner, SingularButConsistentPairSystemSolves) {
+  const std::vector<PairIndex> pairs = {{0, 1}};
+  BlockSparseMatrix<3> m;
+  m.set_pattern(2, pairs);
+  const Vec3 n = Vec3(1, 2, 2) / 3.0;
+  const Mat3 block = 7.5 * n * n.transpose();
+  m.diagonal(0) = block;
+  m.diagonal(1) = block;
+  m.set_pair_block(0, -block);
+  Eigen::VectorXd b(6);
+  b << n, -n;
+  ConjugateGradient<3> cg;
+  cg.set_preconditioner(Preconditioner::ssor);
+  cg.prepare(m);
+  Eigen::VectorXd x;
+  const SolveReport report = cg.solve(m, b, x, 1e-10, 50);
+  ASSERT_TRUE(report.converged) << report.relative_residual;
+  EXPECT_NEAR(n.dot(x.segment<3>(0) - x.segment<3>(3)), 1.0 / 7.5, 1e-10);
+}
+
+TEST(SsorPreconditioner, WarmStartAndIterationCapBehaveAsWithBlockJacobi) {
+  const auto m = chain_matrix(400, 50.0);
+  const Eigen::VectorXd b = random_vector(1200, 2);
+  ConjugateGradient<3> cg;
+  cg.set_preconditioner(Preconditioner::ssor);
+  cg.prepare(m);
+  Eigen::VectorXd cold;
+  ASSERT_TRUE(cg.solve(m, b, cold, 1e-8, 5000).converged);
+  const Eigen::VectorXd b2 = b + 1e-5 * random_vector(1200, 3);
+  Eigen::VectorXd from_zero, warm = cold;
+  const SolveReport cold_report = cg.solve(m, b2, from_zero, 1e-8, 5000);
+  const SolveReport warm_report = cg.solve(m, b2, warm, 1e-8, 5000);
+  ASSERT_TRUE(cold_report.converged && warm_report.converged);
+  EXPECT_LT(warm_report.iterations, cold_report.iterations);
+  const auto stiff = chain_matrix(400, 500.0);
+  cg.prepare(stiff);
+  Eigen::VectorXd capped;
+  const SolveReport capped_report = cg.solve(stiff, b, capped, 1e-14, 2);
+  EXPECT_FALSE(capped_report.converged);
+  EXPECT_EQ(capped_report.iterations, 2);
 }

@@ -112,6 +112,10 @@ struct RunSpec {
 struct SolverSpec {
   double tolerance = 1e-6;
   int max_iterations = 1000;
+  // The resolved case names these only when not at their defaults, so adding them kept every
+  // existing case_id (docs/case-reference.md).
+  std::string preconditioner = "block_jacobi";  // block_jacobi | ssor
+  std::string predictor = "previous";           // the warm start: previous | latest | linear
 };
 
 struct OutputSpec {

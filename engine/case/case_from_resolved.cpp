@@ -93,7 +93,10 @@ Case case_from_resolved(const Json& resolved_case) {
   c.model = read_model(j.at("model"));
   c.flow = {j.at("flow").at("shear_rate"), j.at("flow").at("viscosity")};
   c.run = read_run(j.at("run"));
-  c.solver = {j.at("solver").at("tolerance"), j.at("solver").at("max_iterations")};
+  const Json& solver = j.at("solver");
+  c.solver = {solver.at("tolerance"), solver.at("max_iterations"),
+              solver.value("preconditioner", SolverSpec{}.preconditioner),
+              solver.value("predictor", SolverSpec{}.predictor)};
   c.output = {j.at("output").at("trajectory_every"), j.at("output").at("checkpoint_every")};
   c.scene_params = j.value("scene_params", Json::object());
   c.resolved = resolved_case;

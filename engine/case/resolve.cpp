@@ -550,10 +550,22 @@ Json resolve_run(const Section& r, const Context& c) {
   return out;
 }
 
+// preconditioner and predictor enter the resolved case only away from their defaults: cases that
+// do not choose them keep the case_id they had before the keys existed.
 Json resolve_solver(const Section& s, const Context& c) {
   const Json& d = c.defaults["solver"];
-  return {{"tolerance", schema::open_interval(s.value_or("tolerance", d["tolerance"]), s.path("tolerance"), 0, 1)},
-          {"max_iterations", schema::integer(s.value_or("max_iterations", d["max_iterations"]), s.path("max_iterations"), 1, int_max)}};
+  Json out = {{"tolerance", schema::open_interval(s.value_or("tolerance", d["tolerance"]), s.path("tolerance"), 0, 1)},
+              {"max_iterations", schema::integer(s.value_or("max_iterations", d["max_iterations"]), s.path("max_iterations"), 1, int_max)}};
+  const SolverSpec defaults;
+  if (s.has("preconditioner")) {
+    const std::string kind = schema::choice(s.user("preconditioner"), s.path("preconditioner"), {"block_jacobi", "ssor"});
+    if (kind != defaults.preconditioner) out["preconditioner"] = kind;
+  }
+  if (s.has("predictor")) {
+    const std::string kind = schema::choice(s.user("predictor"), s.path("predictor"), {"previous", "latest", "linear"});
+    if (kind != defaults.predictor) out["predictor"] = kind;
+  }
+  return out;
 }
 
 Json resolve_output(const Section& o, const Context& c) {
@@ -646,7 +658,7 @@ Json resolve_case(const Json& user_case) {
                                          "density", "max_overlap_distance"}),
                                 c);
   check_step_count(resolved, top);
-  resolved["solver"] = resolve_solver(Section(section_value(top, "solver"), "solver", {"tolerance", "max_iterations"}), c);
+  resolved["solver"] = resolve_solver(Section(section_value(top, "solver"), "solver", {"tolerance", "max_iterations", "preconditioner", "predictor"}), c);
   resolved["output"] = resolve_output(
       Section(section_value(top, "output"), "output", {"trajectory_every", "checkpoint_every"}), c);
   resolved["scene_params"] = resolve_scene_params(section_value(top, "scene_params"), c);

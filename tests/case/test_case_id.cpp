@@ -129,6 +129,8 @@ TEST(CaseId, AnyChangedValueChangesIt) {
       {"/run/max_overlap_distance", 0.3},
       {"/solver/tolerance", 1e-7},
       {"/solver/max_iterations", 999},
+      {"/solver/preconditioner", "ssor"},
+      {"/solver/predictor", "linear"},
       {"/output/trajectory_every", 10},
       {"/output/checkpoint_every", 10},
   };
@@ -138,6 +140,26 @@ TEST(CaseId, AnyChangedValueChangesIt) {
     changed[Json::json_pointer(pointer)] = value;
     EXPECT_TRUE(ids.insert(id_of(changed)).second) << pointer << " = " << value.dump();
   }
+}
+
+// The solver's preconditioner and predictor keys are in the resolved case only away from their
+// defaults: naming a default changes neither the resolved case nor its id (every case_id recorded
+// before the keys existed stays valid).
+TEST(CaseId, SolverChoicesAtTheirDefaultsKeepTheId) {
+  Json spelled = base_case();
+  spelled["solver"] = {{"preconditioner", "block_jacobi"}, {"predictor", "previous"}};
+  EXPECT_EQ(resolve_case(spelled), resolve_case(base_case()));
+  EXPECT_EQ(id_of(spelled), id_of(base_case()));
+  Json chosen = base_case();
+  chosen["solver"] = {{"preconditioner", "ssor"}, {"predictor", "latest"}};
+  const Json resolved = resolve_case(chosen);
+  EXPECT_EQ(resolved["solver"]["preconditioner"], "ssor");
+  EXPECT_EQ(resolved["solver"]["predictor"], "latest");
+  EXPECT_EQ(resolve_case(resolved), resolved);
+  const Case c = case_from_resolved(resolved);
+  EXPECT_EQ(c.solver.preconditioner, "ssor");
+  EXPECT_EQ(c.solver.predictor, "latest");
+  EXPECT_EQ(case_from_resolved(resolve_case(base_case())).solver.preconditioner, "block_jacobi");
 }
 
 class TemporaryFolder {

@@ -211,6 +211,8 @@ TEST(CaseValidation, SolverOutputSeed) {
   expect_error(with(bubbles(), "/solver/tolerance", 1), "solver.tolerance", "must be in (0, 1) (got 1)");
   expect_error(with(bubbles(), "/solver/tolerance", 0), "solver.tolerance", "must be in (0, 1)");
   expect_error(with(bubbles(), "/solver/max_iterations", 0), "solver.max_iterations", "must be an integer in [1, ");
+  expect_error(with(bubbles(), "/solver/preconditioner", "ilu"), "solver.preconditioner", "must be one of");
+  expect_error(with(bubbles(), "/solver/predictor", 2), "solver.predictor", "must be one of");
   expect_error(with(bubbles(), "/output/trajectory_every", -1), "output.trajectory_every", "must be an integer in [0, ");
   expect_error(with(bubbles(), "/output/checkpoint_every", "often"), "output.checkpoint_every", "must be an integer");
   expect_error(with(bubbles(), "/seed", -3), "seed", "must be an integer in [0, ");

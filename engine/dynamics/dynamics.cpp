@@ -135,6 +135,20 @@ class DynamicsImpl final : public Dynamics::Impl {
     }
     if (lubrication_) pair_reach_.push_back({.per_contact_distance = 1.0, .beyond_contact = c.model.h_cut});
     range_squared_ = interaction_range() * interaction_range();
+    configure_solver(c.solver);
+  }
+
+  void configure_solver(const SolverSpec& spec) {
+    if (spec.preconditioner == "ssor")
+      solver_.set_preconditioner(Preconditioner::ssor);
+    else if (spec.preconditioner != "block_jacobi")
+      throw CaseError("solver.preconditioner", "unknown preconditioner '" + spec.preconditioner + "'");
+    if (spec.predictor == "latest")
+      predictor_ = Predictor::latest;
+    else if (spec.predictor == "linear")
+      predictor_ = Predictor::linear;
+    else if (spec.predictor != "previous")
+      throw CaseError("solver.predictor", "unknown predictor '" + spec.predictor + "'");
   }
 
   void set_external_forces(std::vector<Vec3> forces) override { external_ = std::move(forces); }
@@ -213,6 +227,7 @@ class DynamicsImpl final : public Dynamics::Impl {
     DynamicsState s = state_;
     s.strain = box_.strain();
     s.warm_start = solution_;
+    s.solve_history = solve_history_;
     s.integrator_memory = inertial_acceleration_;
     return s;
   }
@@ -221,6 +236,7 @@ class DynamicsImpl final : public Dynamics::Impl {
     state_ = s;
     box_.set_strain(s.strain);
     solution_ = s.warm_start;
+    solve_history_ = s.solve_history;
     inertial_acceleration_ = s.integrator_memory;
     displacement_since_build_.assign(state_.positions.size(), Vec3::Zero());
     neighbours_.rebuild(state_.positions, box_);
@@ -301,13 +317,37 @@ class DynamicsImpl final : public Dynamics::Impl {
     assemble_resistance(load_);
     solver_.prepare(matrix_);
     if (solution_.size() != load_.size()) solution_ = Vector::Zero(load_.size());
+    predict_warm_start();
     const SolveReport report =
         solver_.solve(matrix_, load_, solution_, case_.solver.tolerance, case_.solver.max_iterations);
+    remember_solution();
     step_solves_.push_back(report);
     check_solve(report, box);
     unpack(solution_);
     if (measure == Measure::stress) measure_lubrication_stress(box);
     return report;
+  }
+
+  // The solves of a run form one sequence evenly spaced in time (one per step with `euler`, two with
+  // `midpoint`: dt / 2 apart). `previous` warm-starts from solution_ as it stands: the last solve's
+  // with euler, the step's first solve for both of midpoint's (the half-step solve is not kept).
+  // `latest` starts from the last solve of the sequence, `linear` extrapolates the last two.
+  void predict_warm_start() {
+    if (predictor_ == Predictor::previous || solve_history_.empty()) return;
+    const Vector& latest = solve_history_[0];
+    if (latest.size() != solution_.size()) return;
+    if (predictor_ == Predictor::linear && solve_history_.size() > 1 && solve_history_[1].size() == latest.size())
+      solution_ = 2.0 * latest - solve_history_[1];
+    else
+      solution_ = latest;
+  }
+
+  void remember_solution() {
+    if (predictor_ == Predictor::previous) return;
+    const std::size_t kept = predictor_ == Predictor::linear ? 2 : 1;
+    if (solve_history_.size() < kept) solve_history_.resize(kept);
+    std::rotate(solve_history_.rbegin(), solve_history_.rbegin() + 1, solve_history_.rend());  // oldest to the front
+    solve_history_[0] = solution_;
   }
 
   void check_solve(const SolveReport& report, const LeesEdwardsBox& box) const {
@@ -693,6 +733,9 @@ class DynamicsImpl final : public Dynamics::Impl {
   Vector load_;
   BlockSparseMatrix<Dof> matrix_;
   ConjugateGradient<Dof> solver_;
+  enum class Predictor { previous, latest, linear };
+  Predictor predictor_ = Predictor::previous;
+  std::vector<Vector> solve_history_;  // newest first (solver.predictor other than previous)
   Vector solution_;
   Vector inertial_acceleration_;
   StressParts stress_;

@@ -47,6 +47,9 @@ struct DynamicsState {
   double strain = 0;
   std::int64_t step = 0;
   Eigen::VectorXd warm_start;
+  // The last solves' solutions, newest first, for a warm-start predictor other than `previous`
+  // (solver.predictor); empty with `previous`.
+  std::vector<Eigen::VectorXd> solve_history;
   Eigen::VectorXd integrator_memory;  // `inertial`: the accelerations carried to the next step
 };
 

@@ -64,6 +64,7 @@ std::uint64_t content_checksum(const Checkpoint& c) {
   sum.add(c.rng_state);
   sum.add(c.statistics_json);
   sum.add(c.warm_start);
+  for (const Eigen::VectorXd& solution : c.solve_history) sum.add(solution);  // none: the old checksum
   return sum.value();
 }
 
@@ -84,6 +85,12 @@ void write_scalar(hid_t file, const std::string& name, double value) {
 
 void write_vectors(hid_t file, const std::string& name, const Positions& values) {
   hdf5::write_dataset(file, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {values.size(), 3}, values.data());
+}
+
+std::string solve_history_name(std::size_t k) { return "solve_history_" + std::to_string(k); }
+
+Eigen::VectorXd vector_of(const std::vector<double>& values) {
+  return Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
 }
 
 void write_contents(const std::string& path, const Checkpoint& c) {
@@ -108,6 +115,9 @@ void write_contents(const std::string& path, const Checkpoint& c) {
   hdf5::write_string_dataset(root, "statistics_json", c.statistics_json);
   hdf5::write_dataset(root, "warm_start", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
                       {static_cast<hsize_t>(c.warm_start.size())}, c.warm_start.data());
+  for (std::size_t k = 0; k < c.solve_history.size(); ++k)
+    hdf5::write_dataset(root, solve_history_name(k), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+                        {static_cast<hsize_t>(c.solve_history[k].size())}, c.solve_history[k].data());
   const std::uint64_t checksum = content_checksum(c);
   hdf5::write_dataset(root, "content_checksum", H5T_STD_U64LE, H5T_NATIVE_UINT64, {}, &checksum);
   hdf5::check(H5Fflush(root, H5F_SCOPE_GLOBAL), "flush checkpoint '" + path + "'");
@@ -176,7 +186,9 @@ Checkpoint read_contents(hid_t file) {
   c.rng_state = hdf5::read_string_dataset(file, "rng_state");
   c.statistics_json = hdf5::read_string_dataset(file, "statistics_json");
   const std::vector<double> warm_start = read_doubles(file, "warm_start");
-  c.warm_start = Eigen::Map<const Eigen::VectorXd>(warm_start.data(), static_cast<Eigen::Index>(warm_start.size()));
+  c.warm_start = vector_of(warm_start);
+  for (std::size_t k = 0; hdf5::link_exists(file, solve_history_name(k)); ++k)
+    c.solve_history.push_back(vector_of(read_doubles(file, solve_history_name(k))));
   try {
     require_consistent(c);
   } catch (const std::invalid_argument& error) {

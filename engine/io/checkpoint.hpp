@@ -27,6 +27,10 @@ struct Checkpoint {
   std::string rng_state;        // text, no NUL characters
   std::string statistics_json;  // text, no NUL characters
   Eigen::VectorXd warm_start;   // the solver's last solution; may be empty
+  // The warm-start predictor's last solutions, newest first (DynamicsState::solve_history); empty
+  // with the default predictor, whose checkpoints then have exactly the fields (and the checksum)
+  // they had before. Stored as the optional datasets solve_history_0, solve_history_1, ...
+  std::vector<Eigen::VectorXd> solve_history;
 };
 
 // Atomic: writes "<path>.partial", fsyncs it and renames it onto `path`, so `path` is always either

@@ -199,6 +199,7 @@ class ShearRun {
     checkpoint.images = state.images;
     checkpoint.lees_edwards_shift = state.lees_edwards_shift;
     checkpoint.warm_start = state.warm_start;
+    checkpoint.solve_history = state.solve_history;
     Json statistics = statistics_state();
     statistics["integrator_memory"] = vector_json(state.integrator_memory);
     checkpoint.statistics_json = statistics.dump();
@@ -218,6 +219,7 @@ class ShearRun {
     state.strain = checkpoint.strain;
     state.step = checkpoint.step;
     state.warm_start = checkpoint.warm_start;
+    state.solve_history = checkpoint.solve_history;
     state.integrator_memory = vector_from_json(statistics.at("integrator_memory"));
     dynamics_->restore(state);
     for (const auto& s : statistics.at("samples"))

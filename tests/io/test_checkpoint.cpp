@@ -78,6 +78,13 @@ void expect_bit_identical(const Checkpoint& a, const Checkpoint& b) {
   ASSERT_EQ(a.warm_start.size(), b.warm_start.size());
   EXPECT_TRUE(same_bits(a.warm_start.data(), b.warm_start.data(),
                         static_cast<std::size_t>(a.warm_start.size()) * sizeof(double)));
+  ASSERT_EQ(a.solve_history.size(), b.solve_history.size());
+  for (std::size_t k = 0; k < a.solve_history.size(); ++k) {
+    ASSERT_EQ(a.solve_history[k].size(), b.solve_history[k].size()) << k;
+    EXPECT_TRUE(same_bits(a.solve_history[k].data(), b.solve_history[k].data(),
+                          static_cast<std::size_t>(a.solve_history[k].size()) * sizeof(double)))
+        << k;
+  }
 }
 
 // The message of the exception `read_checkpoint(path)` throws, or "" if it does not throw.
@@ -97,6 +104,35 @@ TEST(Checkpoint, RoundTripIsBitForBit) {
   write_checkpoint(path, written);
   expect_bit_identical(read_checkpoint(path), written);
   EXPECT_FALSE(fs::exists(temporary_path_for(path)));
+  fs::remove_all(dir);
+}
+
+// A warm-start predictor other than `previous` keeps the last solves' solutions; they round trip
+// with the rest. Without them the file has no solve_history datasets at all (the layout and checksum
+// of the checkpoints written before they existed, which therefore still read).
+TEST(Checkpoint, SolveHistoryRoundTripsAndIsAbsentWhenEmpty) {
+  const fs::path dir = fresh_directory("history");
+  const std::string path = (dir / "checkpoint.h5").string();
+  Checkpoint written = sample_checkpoint(20, 4);
+  written.solve_history = {Eigen::VectorXd::Random(120), Eigen::VectorXd::Random(120)};
+  write_checkpoint(path, written);
+  expect_bit_identical(read_checkpoint(path), written);
+  Checkpoint tampered = written;
+  tampered.solve_history[1](7) += 1e-9;  // the checksum covers the history too
+  {
+    const hdf5::File file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), "reopen");
+    const hdf5::Dataset dataset = hdf5::open_dataset(file.id(), "solve_history_1");
+    ASSERT_GE(H5Dwrite(dataset.id(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, tampered.solve_history[1].data()),
+              0);
+  }
+  EXPECT_NE(read_error(path).find("checksum"), std::string::npos) << read_error(path);
+  written.solve_history.clear();
+  write_checkpoint(path, written);
+  {
+    const hdf5::File file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "reopen");
+    EXPECT_FALSE(hdf5::link_exists(file.id(), "solve_history_0"));
+  }
+  expect_bit_identical(read_checkpoint(path), written);
   fs::remove_all(dir);
 }
 

@@ -10,10 +10,14 @@
 namespace froth::micro {
 namespace {
 
+// `preconditioner`: the case's solver.preconditioner (dynamics_step: the default, block_jacobi;
+// dynamics_step_ssor: ssor), at the scenario's tolerance.
 template <int Dof>
-void dynamics_step(benchmark::State& state, int count, double phi) {
+void dynamics_step(benchmark::State& state, int count, double phi, std::string preconditioner) {
   const auto& s = scenario<Dof>(count, phi);
-  Dynamics dynamics(s.case_, s.box, s.positions);
+  Case c = s.case_;
+  c.solver.preconditioner = std::move(preconditioner);
+  Dynamics dynamics(c, s.box, s.positions);
   dynamics.step();  // warm-up: first neighbour build and allocations, and a warm start for the solver
   double iterations = 0;
   for (auto _ : state) iterations += dynamics.step().iterations;
@@ -29,11 +33,14 @@ void dynamics_step(benchmark::State& state, int count, double phi) {
 
 void register_step(int dof, int count, double phi, const std::string& tail) {
   auto* fn = dof == 6 ? dynamics_step<6> : dynamics_step<3>;
-  benchmark::RegisterBenchmark(("dynamics_step" + tail).c_str(), fn, count, phi)
-      ->MinTime(1.0)  // the first steps after the warm-up are slower (buffers grow): average many
-      ->UseRealTime()
-      ->MeasureProcessCPUTime()
-      ->Unit(benchmark::kMicrosecond);
+  for (const std::string preconditioner : {"block_jacobi", "ssor"}) {
+    const std::string name = preconditioner == "ssor" ? "dynamics_step_ssor" : "dynamics_step";
+    benchmark::RegisterBenchmark((name + tail).c_str(), fn, count, phi, preconditioner)
+        ->MinTime(1.0)  // the first steps after the warm-up are slower (buffers grow): average many
+        ->UseRealTime()
+        ->MeasureProcessCPUTime()
+        ->Unit(benchmark::kMicrosecond);
+  }
 }
 
 }  // namespace froth::micro

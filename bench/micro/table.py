@@ -17,7 +17,7 @@ import sys
 UNITS = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
 ITEM = {"neighbour_build": "particle", "pair_evaluation": "pair", "pair_blocks": "pair", "bsr_fill": "pair",
         "bsr_multiply": "block", "cg_prepare": "particle", "cg_solve": "unknown x iteration",
-        "dynamics_step": "particle",
+        "dynamics_step": "particle", "dynamics_step_ssor": "particle",
         "triad": "element", "copy": "element"}
 
 

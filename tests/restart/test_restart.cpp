@@ -80,6 +80,28 @@ TEST(Restart, KilledAndResumedRunEqualsTheContinuousRunBitForBit) {
   fs::remove_all(dir);
 }
 
+// A warm-start predictor with history (solver.predictor latest, midpoint: the step's second solve
+// starts the next step's first) resumes bit for bit too: the history travels in the checkpoint.
+TEST(Restart, PredictorHistoryResumesBitForBit) {
+  const fs::path dir = scratch("predictor");
+  const fs::path case_file = dir / "case.json";
+  std::ofstream(case_file) << R"({ "scene": "shear", "seed": 2,
+    "particles": { "kind": "bubble", "phi": 0.3, "count": 120, "radius": 0.7 },
+    "run": { "strain": 0.2, "integrator": "midpoint", "sample_every": 5, "block_strain": 0.05 },
+    "solver": { "preconditioner": "ssor", "predictor": "latest" },
+    "output": { "checkpoint_every": 100 } })";
+  ASSERT_EQ(shell(froth() + " run " + case_file.string() + " --out " + (dir / "continuous").string() + " -q"), 0);
+  ASSERT_EQ(run_until_checkpoint_then(case_file, dir / "resumed", "KILL"), 128 + 9);
+  ASSERT_EQ(shell(froth() + " run " + case_file.string() + " --out " + (dir / "resumed").string() + " -q"), 0);
+  const Json a = read_json(dir / "continuous" / "result.json");
+  const Json b = read_json(dir / "resumed" / "result.json");
+  EXPECT_EQ(b["resumed_from_step"], 100);
+  EXPECT_EQ(a["eta_r"].get<double>(), b["eta_r"].get<double>());
+  EXPECT_EQ(a["series"], b["series"]);
+  EXPECT_EQ(a["solver"], b["solver"]);
+  fs::remove_all(dir);
+}
+
 TEST(Restart, SigtermWritesACheckpointAndTheRerunFinishes) {
   const fs::path dir = scratch("term");
   const fs::path case_file = dir / "case.json";

@@ -13,6 +13,9 @@ namespace {
 // estimate"): bubbles phi 0.3: 18.5 MB at N 4000, 36.8 MB at 16000 (1.5 kB per particle); bubbles
 // phi 0.5: 20.5 / 44.7 MB (2.0 kB); spheres phi 0.5 with trajectory and checkpoint: 35.4 / 87.7 MB
 // (4.4 kB, the most), about 18 MB fixed. The estimate takes the worst with a margin of ~1.4.
+// solver.preconditioner ssor keeps five more CG vectors (+0.24 kB per sphere, +0.12 per bubble) and
+// a predictor other than previous one or two solutions (+0.05 kB each): inside that margin
+// (bench/README.md "Solver levers").
 constexpr std::int64_t fixed_bytes = 24ll << 20;
 constexpr std::int64_t bytes_per_particle = 6000;
 

@@ -1,7 +1,10 @@
 #include "sweep/result_check.hpp"
 
 #include <ctime>
+#include <string>
+#include <vector>
 
+#include "engine/interactions/direct_force.hpp"
 #include "sweep/campaign.hpp"
 
 namespace froth::sweep {
@@ -9,11 +12,17 @@ namespace froth::sweep {
 namespace {
 
 // The fields the database stores as numbers (db/store.cpp): a string there would be stored as NULL.
-constexpr const char* numeric_fields[] = {
-    "eta_r",          "eta_r_stderr",   "eta_r_parts.solvent", "eta_r_parts.stresslet", "eta_r_parts.lubrication",
-    "eta_r_parts.lj", "eta_r_parts.elastic", "eta_r_parts.repulsion", "blocks", "steps", "strain", "min_gap",
-    "solver.iterations_mean", "solver.iterations_max", "solver.final_residual", "wall_seconds", "setup_seconds",
-    "cpu_seconds", "q6_mean", "crystalline_fraction", "g_eta_mean"};
+// Every direct force law has its eta_r part (the registry's order).
+std::vector<std::string> numeric_fields() {
+  std::vector<std::string> fields = {"eta_r", "eta_r_stderr", "eta_r_parts.solvent", "eta_r_parts.stresslet",
+                                     "eta_r_parts.lubrication"};
+  for (const DirectLawSchema& law : direct_law_schemas()) fields.push_back("eta_r_parts." + law.name);
+  for (const char* field : {"blocks", "steps", "strain", "min_gap", "solver.iterations_mean", "solver.iterations_max",
+                            "solver.final_residual", "wall_seconds", "setup_seconds", "cpu_seconds", "q6_mean",
+                            "crystalline_fraction", "g_eta_mean"})
+    fields.emplace_back(field);
+  return fields;
+}
 
 std::string series_problem(const Json& series) {
   if (!series.is_array()) return "series is not an array";
@@ -36,9 +45,9 @@ std::string result_problem(const Json& result, const std::string& case_id, const
     return "case_id is " + result["case_id"].dump() + ", not \"" + case_id + "\"";
   if (result.contains("case") && result["case"] != expected_case)
     return "its resolved case differs from the case " + case_id + " (the file belongs to another case)";
-  for (const char* field : numeric_fields)
+  for (const std::string& field : numeric_fields())
     if (const Json* value = find_at_path(result, field); value && !value->is_number() && !value->is_null())
-      return std::string(field) + " is " + value->dump() + ", not a number";
+      return field + " is " + value->dump() + ", not a number";
   if (const Json* value = find_at_path(result, "engine_version"); value && !value->is_string())
     return "engine_version is not a string";
   if (result.contains("series")) return series_problem(result["series"]);

@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -29,25 +30,6 @@ class CaseError : public std::runtime_error {
 };
 
 enum class ParticleKind { bubble, sphere };
-
-struct LennardJonesParams {
-  double epsilon = 0;
-  double sigma = 0;
-  double cutoff = 0;  // centre distance
-};
-
-struct ElasticParams {
-  double E = 0;
-  double delta_max = 0;
-  std::string onset = "film";     // film | overlap
-  std::string sign = "repulsive"; // repulsive | published
-};
-
-struct RepulsionParams {
-  double strength = 0;
-  double kappa = 0;
-  double range = 0;  // surface gap below which it acts
-};
 
 struct ParticlesSpec {
   ParticleKind kind = ParticleKind::bubble;
@@ -84,9 +66,15 @@ struct ModelSpec {
   double h_min = 0.005;
   double h_cut = 0.25;                  // +inf: no outer cutoff (squeeze scene)
   std::string gap_floor = "always";     // always | overlap
-  std::optional<LennardJonesParams> lj;
-  std::optional<ElasticParams> elastic;
-  std::optional<RepulsionParams> repulsion;
+  // The direct force laws the case switches on: law name (model.<name>) -> its resolved parameters.
+  // Each law reads its own (engine/interactions/direct_force.hpp lists the laws).
+  Json direct_forces = Json::object();
+
+  // A law's parameters, or null when the case leaves it off.
+  const Json* direct_force(std::string_view name) const {
+    const auto it = direct_forces.find(std::string(name));
+    return it == direct_forces.end() || it->is_null() ? nullptr : &*it;
+  }
 };
 
 struct FlowSpec {

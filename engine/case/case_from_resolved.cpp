@@ -3,24 +3,10 @@
 
 #include "engine/case/case.hpp"
 #include "engine/case/particle_sizes.hpp"
+#include "engine/interactions/direct_force.hpp"
 
 namespace froth {
 namespace {
-
-std::optional<LennardJonesParams> read_lj(const Json& j) {
-  if (j.is_null()) return std::nullopt;
-  return LennardJonesParams{j.at("epsilon"), j.at("sigma"), j.at("cutoff")};
-}
-
-std::optional<ElasticParams> read_elastic(const Json& j) {
-  if (j.is_null()) return std::nullopt;
-  return ElasticParams{j.at("E"), j.at("delta_max"), j.at("onset"), j.at("sign")};
-}
-
-std::optional<RepulsionParams> read_repulsion(const Json& j) {
-  if (j.is_null()) return std::nullopt;
-  return RepulsionParams{j.at("strength"), j.at("kappa"), j.at("range")};
-}
 
 template <class T>
 void read_if_present(const Json& j, const char* key, T& out) {
@@ -62,9 +48,8 @@ ModelSpec read_model(const Json& j) {
   m.h_min = j.at("h_min");
   m.h_cut = j.at("h_cut").is_null() ? std::numeric_limits<double>::infinity() : j.at("h_cut").get<double>();
   m.gap_floor = j.at("gap_floor");
-  m.lj = read_lj(j.at("lj"));
-  m.elastic = read_elastic(j.at("elastic"));
-  m.repulsion = read_repulsion(j.at("repulsion"));
+  for (const DirectLawSchema& law : direct_law_schemas())
+    if (j.contains(law.name) && !j.at(law.name).is_null()) m.direct_forces[law.name] = j.at(law.name);
   return m;
 }
 

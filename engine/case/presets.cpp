@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "engine/core/vec.hpp"
+#include "engine/interactions/direct_force.hpp"
 
 namespace froth {
 namespace {
@@ -24,18 +25,14 @@ Json model_defaults(std::string_view preset, ParticleKind kind, double a) {
       {"h_cut", tidy_default(0.5 * a)},
       {"gap_floor", bubble && published ? "overlap" : "always"},
   };
-  if (bubble) {
+  if (bubble)
     model["bubble_squeeze"] = published ? "published" : "exact";
-    model["lj"] = templates["lj"];
-    model["elastic"] = templates["elastic"];
-    model["repulsion"] = nullptr;
-  } else {
+  else
     model["lubrication"] = published ? "published" : "full";
-    model["lj"] = nullptr;
-    model["elastic"] = nullptr;
-    // The paper's spheres relied on the gap floor alone, which lets them interpenetrate.
-    model["repulsion"] = published ? Json(nullptr) : templates["repulsion"];
-  }
+  // Each law says where it is on (engine/interactions/<law>.hpp).
+  const DirectLawContext context{.preset = preset, .kind = kind, .radius = a, .scene = {}};
+  for (const DirectLawSchema& law : direct_law_schemas())
+    model[law.name] = law.on_by_default(context) ? templates[law.name] : Json(nullptr);
   return model;
 }
 
@@ -61,19 +58,11 @@ double tidy_default(double value) {
   return std::abs(decimal - value) <= 2 * std::numeric_limits<double>::epsilon() * std::abs(value) ? decimal : value;
 }
 
-Json direct_force_templates(std::string_view preset, ParticleKind /*kind*/, double a) {
-  const bool published = is_published(preset);
-  return {
-      // The paper's chosen pair (0.008, 0.9) at d = 1.
-      {"lj", {{"epsilon", 0.008}, {"sigma", tidy_default(1.8 * a)}}},
-      {"elastic",
-       {{"E", 100.0},
-        {"delta_max", tidy_default(0.05 * a)},
-        {"onset", published ? "overlap" : "film"},
-        {"sign", published ? "published" : "repulsive"}}},
-      // The LAMMPS cross-check's yukawa/colloid: A = 50, kappa = 100 and cut at 1.06 d, at d = 1.
-      {"repulsion", {{"strength", 50.0}, {"kappa", tidy_default(50.0 / a)}, {"range", tidy_default(0.12 * a)}}},
-  };
+Json direct_force_templates(std::string_view preset, ParticleKind kind, double a) {
+  const DirectLawContext context{.preset = preset, .kind = kind, .radius = a, .scene = {}};
+  Json templates = Json::object();
+  for (const DirectLawSchema& law : direct_law_schemas()) templates[law.name] = law.switched_on(context);
+  return templates;
 }
 
 Json preset_defaults(std::string_view preset, ParticleKind kind, double a) {
@@ -101,11 +90,11 @@ Json scene_defaults(std::string_view scene, ParticleKind kind, double a) {
   if (scene == "squeeze") {
     Json params = {{"force", 1.0}, {"initial_gap", a}, {"duration", nullptr}};
     if (kind == ParticleKind::sphere) params["end_gap"] = tidy_default(1e-3 * a);
+    Json squeeze_model = {{"far_field", "none"}, {"h_cut", nullptr}};
+    for (const DirectLawSchema& law : direct_law_schemas()) squeeze_model[law.name] = nullptr;
     return {
         // Pure two-body lubrication (physics.md 10): no far field, no direct force, no outer cutoff.
-        {"model",
-         {{"far_field", "none"}, {"h_cut", nullptr}, {"lj", nullptr}, {"elastic", nullptr},
-          {"repulsion", nullptr}}},
+        {"model", squeeze_model},
         {"flow", {{"shear_rate", 0.0}}},
         {"run", {{"max_overlap_distance", 0.0}}},
         {"scene_params", params},

@@ -1,5 +1,6 @@
 // resolve_case: presets and scene defaults filled in, every value validated and normalised
 // (physics.md 9, 13; docs/case-reference.md lists every key).
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -12,6 +13,7 @@
 #include "engine/case/schema_reader.hpp"
 #include "engine/config/configuration.hpp"
 #include "engine/core/vec.hpp"
+#include "engine/interactions/direct_force.hpp"
 #include "engine/interactions/lubrication.hpp"
 
 namespace froth {
@@ -351,57 +353,31 @@ void resolve_sizes(const Section& p, Context& c) {
 // ---- model ------------------------------------------------------------------------------------
 
 // A direct force's parameters before validation: null (off), or the case's object merged into the
-// default object (the preset's template where the default is off).
-Json force_object(const Section& model, const std::string& key, const Context& c,
-                  std::vector<std::string> accepted) {
-  const Json& fallback = c.defaults["model"][key];
-  if (!model.has(key)) return fallback;
-  const Json& given = model.user(key);
+// default object (the law's switched-on parameters where the default is off). The law's own schema
+// (engine/interactions/<law>.hpp) accepts the keys and validates the values.
+Json force_object(const Section& model, const DirectLawSchema& law, const Context& c) {
+  const Json& fallback = c.defaults["model"][law.name];
+  if (!model.has(law.name)) return fallback;
+  const Json& given = model.user(law.name);
   if (given.is_null()) return nullptr;
-  if (!given.is_object()) fail(model.path(key), "must be an object or null", given);
-  const Section check_keys(&given, model.path(key), std::move(accepted));
-  Json merged = fallback.is_null() ? c.templates[key] : fallback;
+  if (!given.is_object()) fail(model.path(law.name), "must be an object or null", given);
+  const Section check_keys(&given, model.path(law.name), law.keys);
+  Json merged = fallback.is_null() ? c.templates[law.name] : fallback;
   merge_into(merged, given);
   return merged;
 }
 
-Json resolve_lj(const Section& model, const Context& c) {
-  const Json o = force_object(model, "lj", c, {"epsilon", "sigma", "cutoff"});
+Json resolve_direct_force(const Section& model, const DirectLawSchema& law, const Context& c) {
+  const Json o = force_object(model, law, c);
   if (o.is_null()) return nullptr;
-  const std::string path = model.path("lj");
-  const double epsilon = schema::non_negative(o["epsilon"], path + ".epsilon");
-  const double sigma = schema::positive(o["sigma"], path + ".sigma");
-  // The push box is 4 d across: a pair must meet one image only, so there the default range stops at
-  // 1.8 d (the LJ force at 1.8 d is below 0.2 epsilon / d at the paper's sigmas).
-  double default_cutoff = 2.5 * sigma;
-  if (c.scene == "push") default_cutoff = std::min(default_cutoff, 1.8 * 2 * c.radius);
-  const double cutoff =
-      o.contains("cutoff") ? schema::positive(o["cutoff"], path + ".cutoff") : tidy_default(default_cutoff);
-  if (epsilon == 0) return nullptr;  // no force: one case however it is written
-  return {{"epsilon", epsilon}, {"sigma", sigma}, {"cutoff", cutoff}};
+  return law.resolve(o, model.path(law.name), {.preset = c.preset, .kind = c.kind, .radius = c.radius, .scene = c.scene});
 }
 
-Json resolve_elastic(const Section& model, const Context& c) {
-  const Json o = force_object(model, "elastic", c, {"E", "delta_max", "onset", "sign"});
-  if (o.is_null()) return nullptr;
-  const std::string path = model.path("elastic");
-  const double modulus = schema::non_negative(o["E"], path + ".E");
-  const double delta_max = schema::positive(o["delta_max"], path + ".delta_max");
-  const std::string onset = schema::choice(o["onset"], path + ".onset", {"film", "overlap"});
-  const std::string sign = schema::choice(o["sign"], path + ".sign", {"repulsive", "published"});
-  if (modulus == 0) return nullptr;
-  return {{"E", modulus}, {"delta_max", delta_max}, {"onset", onset}, {"sign", sign}};
-}
-
-Json resolve_repulsion(const Section& model, const Context& c) {
-  const Json o = force_object(model, "repulsion", c, {"strength", "kappa", "range"});
-  if (o.is_null()) return nullptr;
-  const std::string path = model.path("repulsion");
-  const double strength = schema::non_negative(o["strength"], path + ".strength");
-  const double kappa = schema::positive(o["kappa"], path + ".kappa");
-  const double range = schema::positive(o["range"], path + ".range");
-  if (strength == 0) return nullptr;
-  return {{"strength", strength}, {"kappa", kappa}, {"range", range}};
+std::vector<std::string_view> lubrication_choices(ParticleKind kind) {
+  static const std::vector<std::string> spheres = lubrication_model_names(ParticleKind::sphere);
+  static const std::vector<std::string> bubbles = lubrication_model_names(ParticleKind::bubble);
+  const std::vector<std::string>& names = kind == ParticleKind::sphere ? spheres : bubbles;
+  return {names.begin(), names.end()};
 }
 
 std::string coefficient_reason(const Context& c, const std::string& model, const std::string& far_field,
@@ -459,12 +435,12 @@ Json resolve_model(const Section& m, const Context& c, const Json& scene_params)
   if (c.bubble()) {
     m.forbid("lubrication", "applies to spheres only (bubbles take model.bubble_squeeze)");
     lubrication_model = schema::choice(m.value_or("bubble_squeeze", d["bubble_squeeze"]), m.path("bubble_squeeze"),
-                                       {"exact", "published"});
+                                       lubrication_choices(c.kind));
     out["bubble_squeeze"] = lubrication_model;
   } else {
     m.forbid("bubble_squeeze", "applies to bubbles only (spheres take model.lubrication)");
     lubrication_model = schema::choice(m.value_or("lubrication", d["lubrication"]), m.path("lubrication"),
-                                       {"full", "lammps", "published"});
+                                       lubrication_choices(c.kind));
     out["lubrication"] = lubrication_model;
   }
   const Json& far_field_value = m.value_or("far_field", d["far_field"]);
@@ -490,9 +466,7 @@ Json resolve_model(const Section& m, const Context& c, const Json& scene_params)
   check_coefficient_signs(m, c, lubrication_model, far_field, h_min, h_cut, scene_params);
   out["h_min"] = h_min;
   out["h_cut"] = std::isinf(h_cut) ? Json(nullptr) : Json(h_cut);
-  out["lj"] = resolve_lj(m, c);
-  out["elastic"] = resolve_elastic(m, c);
-  out["repulsion"] = resolve_repulsion(m, c);
+  for (const DirectLawSchema& law : direct_law_schemas()) out[law.name] = resolve_direct_force(m, law, c);
   return out;
 }
 
@@ -599,8 +573,17 @@ Json resolve_scene_params(const Json* user, const Context& c) {
 void check_squeeze_has_an_end(const Json& resolved, const Context& c) {
   if (c.scene != "squeeze" || !c.bubble() || !resolved["scene_params"]["duration"].is_null()) return;
   const Json& m = resolved["model"];
-  if (!m["lj"].is_null() || !m["elastic"].is_null() || !m["repulsion"].is_null())
+  const auto& laws = direct_law_schemas();
+  if (std::any_of(laws.begin(), laws.end(), [&](const DirectLawSchema& law) { return !m[law.name].is_null(); }))
     fail("scene_params.duration", "required for bubbles in scene squeeze when a direct force is on (the run has no other end)");
+}
+
+// The keys of `model`: the model's own and one per direct force law.
+std::vector<std::string> model_keys() {
+  std::vector<std::string> keys = {"preset",      "lubrication", "bubble_squeeze", "lever_arm", "sphere_slide",
+                                   "sphere_pump", "far_field",   "h_min",          "h_cut",     "gap_floor"};
+  for (const DirectLawSchema& law : direct_law_schemas()) keys.push_back(law.name);
+  return keys;
 }
 
 const Json* section_value(const Section& top, const std::string& key) {
@@ -626,9 +609,7 @@ Json resolve_case(const Json& user_case) {
                ? ParticleKind::bubble
                : ParticleKind::sphere;
   resolve_sizes(particles, c);
-  const Section model(section_value(top, "model"), "model",
-                      {"preset", "lubrication", "bubble_squeeze", "lever_arm", "sphere_slide", "sphere_pump", "far_field",
-                       "h_min", "h_cut", "gap_floor", "lj", "elastic", "repulsion"});
+  const Section model(section_value(top, "model"), "model", model_keys());
   c.preset = schema::choice(model.value_or("preset", Json("corrected")), "model.preset", {"corrected", "published"});
   c.defaults = preset_defaults(c.preset, c.kind, c.radius);
   merge_into(c.defaults, scene_defaults(c.scene, c.kind, c.radius));

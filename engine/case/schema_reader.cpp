@@ -52,6 +52,10 @@ std::int64_t integer(const Json& value, const std::string& path, std::int64_t mi
 }
 
 std::string choice(const Json& value, const std::string& path, std::initializer_list<std::string_view> choices) {
+  return choice(value, path, std::vector<std::string_view>(choices));
+}
+
+std::string choice(const Json& value, const std::string& path, const std::vector<std::string_view>& choices) {
   std::string accepted;
   for (const auto c : choices) accepted += (accepted.empty() ? "" : ", ") + std::string(c);
   if (value.is_string()) {

@@ -23,6 +23,7 @@ double number(const Json& value, const std::string& path);
 // An integral number in [min, max]; 1e3 reads as 1000.
 std::int64_t integer(const Json& value, const std::string& path, std::int64_t min, std::int64_t max);
 std::string choice(const Json& value, const std::string& path, std::initializer_list<std::string_view> choices);
+std::string choice(const Json& value, const std::string& path, const std::vector<std::string_view>& choices);
 
 double positive(const Json& value, const std::string& path);          // > 0
 double non_negative(const Json& value, const std::string& path);      // >= 0

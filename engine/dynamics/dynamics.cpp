@@ -113,7 +113,8 @@ class DynamicsImpl final : public Dynamics::Impl {
         largest_radius_(radii_.empty() ? radius_ : *std::max_element(radii_.begin(), radii_.end())),
         viscosity_(c.flow.viscosity),
         lubrication_(make_lubrication_model(c)),
-        direct_(make_direct_forces(c)),
+        gap_floor_(gap_floor_from_name(c.model.gap_floor)),
+        direct_(c),
         far_field_(per_particle_far_field(volume_fraction(c, box, radii_, monodisperse_))),
         neighbours_(interaction_range(), 0.3 * c.particles.radius) {
     if (!monodisperse_) check_mixed_radii();
@@ -128,11 +129,11 @@ class DynamicsImpl final : public Dynamics::Impl {
     for (std::size_t i = 0; i < n; ++i) box_.wrap(state_.positions[i], state_.images[i], state_.lees_edwards_shift[i]);
     strain_rate_ = Mat3::Zero();
     strain_rate_(0, 1) = strain_rate_(1, 0) = 0.5 * box_.shear_rate();
-    for (const auto& law : direct_) {
-      direct_cutoff_.push_back(law->cutoff(largest_radius_, largest_radius_));
-      direct_reach_.push_back(law->reach());
-      pair_reach_.push_back(law->reach());
-    }
+    direct_.for_each([&](const auto& law, std::size_t) {
+      direct_cutoff_.push_back(law.cutoff(largest_radius_, largest_radius_));
+      direct_reach_.push_back(law.reach());
+      pair_reach_.push_back(law.reach());
+    });
     if (lubrication_) pair_reach_.push_back({.per_contact_distance = 1.0, .beyond_contact = c.model.h_cut});
     range_squared_ = interaction_range() * interaction_range();
   }
@@ -191,9 +192,7 @@ class DynamicsImpl final : public Dynamics::Impl {
     terms["lubrication"] = lubrication_ ? Json(lubrication_->name()) : Json(nullptr);
     terms["far_field"] = case_.model.far_field;
     terms["unknowns_per_particle"] = Dof;
-    for (const auto& law : direct_) terms[law->name()] = true;
-    for (const char* name : {"lj", "elastic", "repulsion"})
-      if (!terms.contains(name)) terms[name] = false;
+    for (const DirectLawSchema& law : direct_law_schemas()) terms[law.name] = direct_.has(law.name);
     terms["integrator"] = case_.run.integrator;
     return terms;
   }
@@ -231,7 +230,7 @@ class DynamicsImpl final : public Dynamics::Impl {
   double interaction_range() const {
     const double a = largest_radius_;
     double range = lubrication_ ? a + a + case_.model.h_cut : 0.0;  // +inf without a cutoff
-    for (const auto& law : direct_) range = std::max(range, law->cutoff(a, a));
+    direct_.for_each([&](const auto& law, std::size_t) { range = std::max(range, law.cutoff(a, a)); });
     // The overlap rule needs the closest pairs even when nothing else acts.
     return std::max(range, a + a);
   }
@@ -351,6 +350,7 @@ class DynamicsImpl final : public Dynamics::Impl {
     }
     if (!external_.empty())
       for (std::size_t i = 0; i < x.size(); ++i) load.template segment<3>(Dof * i) += external_[i];
+    if (measure == Measure::stress && !monodisperse_) count_zeroed_coefficients();
     if (measure != Measure::nothing) {
       finish_statistics();
       check_overlap_rule(box);  // before the solve: the reason names the pair
@@ -377,9 +377,7 @@ class DynamicsImpl final : public Dynamics::Impl {
   // h_cut (physics.md 4 refuses such an h_cut at equal radii): each coefficient that would be <= 0 is
   // zero there, leaving the pair to the far field (docs/polydispersity-laws.md).
   LubricationCoefficients coefficients_of(const LubricatedPair& pair) const {
-    const double a_1 = radii_[pair.i], a_2 = radii_[pair.j];
-    const double gap = floored_gap(pair.distance, a_1, a_2, case_.model.h_min, case_.model.gap_floor);
-    LubricationCoefficients k = lubrication_->coefficients(PairGeometry{pair.distance, gap, a_1, a_2});
+    LubricationCoefficients k = unclamped_coefficients_of(pair);
     if (!monodisperse_) {
       k.squeeze = std::max(k.squeeze, 0.0);
       k.slide = std::max(k.slide, 0.0);
@@ -387,6 +385,23 @@ class DynamicsImpl final : public Dynamics::Impl {
       k.twist = std::max(k.twist, 0.0);
     }
     return k;
+  }
+
+  LubricationCoefficients unclamped_coefficients_of(const LubricatedPair& pair) const {
+    const double a_1 = radii_[pair.i], a_2 = radii_[pair.j];
+    const double gap = floored_gap(pair.distance, a_1, a_2, case_.model.h_min, gap_floor_);
+    return lubrication_->coefficients(PairGeometry{pair.distance, gap, a_1, a_2});
+  }
+
+  // The diagnostic of the clamp above, on the steps that measure stress (the sampled ones): how many
+  // lubricated pairs have at least one coefficient set to zero. Always 0 at equal radii.
+  void count_zeroed_coefficients() {
+    int count = 0;
+    for (const LubricatedPair& pair : lubricated_) {
+      const LubricationCoefficients k = unclamped_coefficients_of(pair);
+      if (k.squeeze < 0 || k.slide < 0 || k.pump < 0 || k.twist < 0) ++count;
+    }
+    statistics_.pairs_with_zeroed_coefficient = count;
   }
 
   PairResistanceBlocks<Dof> resistance_of(const LubricatedPair& pair) const {
@@ -448,25 +463,26 @@ class DynamicsImpl final : public Dynamics::Impl {
   bool beyond_pair_reach(const PairIndex& p, double distance_squared) const {
     const double contact = contact_distance(p);
     double reach = contact;
-    for (const DirectForceLaw::Reach& k : pair_reach_) reach = std::max(reach, k.at(contact));
+    for (const DirectLawReach& k : pair_reach_) reach = std::max(reach, k.at(contact));
     reach *= 1 + reach_margin;  // a cull: each law still applies its own cutoff
     return distance_squared > reach * reach;
   }
 
   // All laws' forces on the pair, summed along n before the one load update per pair (the LJ range
-  // gives bubbles about 27 pairs per particle).
+  // gives bubbles about 27 pairs per particle). One visit of the case's law set per pair: every
+  // compiled-in law's formula is inlined (direct_force.hpp), in registry order.
   void apply_direct_forces(const PairIndex& p, const Vec3& r, double distance, Vector& load, Measure measure) {
     if (direct_.empty()) return;
     const Vec3 n = r / distance;
     double magnitude_sum = 0;
     const double a_1 = radii_[p.i], a_2 = radii_[p.j];
-    for (std::size_t k = 0; k < direct_.size(); ++k) {
-      if (distance >= (monodisperse_ ? direct_cutoff_[k] : direct_reach_[k].at(a_1 + a_2) * (1 + reach_margin))) continue;
-      const double magnitude = direct_[k]->normal_force(distance, a_1, a_2);
+    direct_.for_each([&](const auto& law, std::size_t k) {
+      if (distance >= (monodisperse_ ? direct_cutoff_[k] : direct_reach_[k].at(a_1 + a_2) * (1 + reach_margin))) return;
+      const double magnitude = law.normal_force(distance, a_1, a_2);
       magnitude_sum += magnitude;
       if (measure == Measure::stress) direct_virial_[k] += r * (-magnitude * n).transpose();
-      if (measure != Measure::nothing && direct_[k]->at_cap(distance, a_1, a_2)) ++statistics_.pairs_at_cap;
-    }
+      if (measure != Measure::nothing && law.at_cap(distance, a_1, a_2)) ++statistics_.pairs_at_cap;
+    });
     if (magnitude_sum == 0) return;
     const Vec3 force_on_1 = -magnitude_sum * n;
     load.template segment<3>(Dof * p.i) += force_on_1;
@@ -631,7 +647,7 @@ class DynamicsImpl final : public Dynamics::Impl {
   void finish_stress(const LeesEdwardsBox& box) {
     const double volume = box_volume(box);
     stress_.lubrication /= volume;
-    for (std::size_t k = 0; k < direct_.size(); ++k) stress_.direct[direct_[k]->name()] = direct_virial_[k] / volume;
+    for (std::size_t k = 0; k < direct_.size(); ++k) stress_.direct[direct_.names()[k]] = direct_virial_[k] / volume;
   }
 
   // With mixed radii the limit of each pair is max_overlap_distance (a_i + a_j) / (2a).
@@ -668,10 +684,11 @@ class DynamicsImpl final : public Dynamics::Impl {
   double largest_radius_;
   double viscosity_;
   std::unique_ptr<LubricationModel> lubrication_;
-  std::vector<std::unique_ptr<DirectForceLaw>> direct_;
+  GapFloor gap_floor_;                 // model.gap_floor, read once
+  DirectForceSet direct_;              // the case's direct force laws, visited once per pair
   std::vector<double> direct_cutoff_;  // per law, read once per pair
-  std::vector<DirectForceLaw::Reach> direct_reach_;  // per law: its cutoff at a pair's contact distance
-  std::vector<DirectForceLaw::Reach> pair_reach_;    // every law's and the lubrication's (mixed radii)
+  std::vector<DirectLawReach> direct_reach_;  // per law: its cutoff at a pair's contact distance
+  std::vector<DirectLawReach> pair_reach_;    // every law's and the lubrication's (mixed radii)
   double range_squared_ = 0;           // beyond it no force acts: the pair is only in the list's skin
   double closest_squared_ = INFINITY;  // this evaluation's closest pair, squared
   double closest_ratio_squared_ = INFINITY;  // its smallest (r / (a_i + a_j))^2, mixed radii

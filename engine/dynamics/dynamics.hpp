@@ -28,6 +28,9 @@ struct PairStatistics {
   int overlapping_pairs = 0;  // r < a_i + a_j
   double deepest_overlap = 0; // max (a_i + a_j - r) over overlapping pairs, >= 0
   int pairs_at_cap = 0;       // direct-force laws at their cap (elastic deflection)
+  // Mixed radii, on the steps that measure stress: lubricated pairs with a coefficient that would be
+  // <= 0 and was set to 0 (docs/polydispersity-laws.md). Always 0 at equal radii.
+  int pairs_with_zeroed_coefficient = 0;
 };
 
 // Particle stress tensor split by origin (each Sigma, before dividing by mu gdot).

@@ -1,73 +1,93 @@
 #pragma once
 // Pair lubrication models (physics.md 4, docs/polydispersity-laws.md for unequal radii): each turns a
 // pair's geometry into the coefficients of its Rayleigh function {squeeze, slide, pump, twist} and its
-// lever arms. No loops here: the assembly visits pairs and pair_resistance() turns coefficients into
-// matrix blocks.
+// lever arms. Each model is a value type in its own header (lubrication_model.hpp says what it
+// declares); the registry below is the explicit list of them, and LubricationModel holds the case's
+// one as a variant: a pair's coefficients cost no virtual call. pair_resistance() turns coefficients
+// into matrix blocks.
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "engine/interactions/lubrication_bubble_exact.hpp"
+#include "engine/interactions/lubrication_bubble_published.hpp"
+#include "engine/interactions/lubrication_model.hpp"
+#include "engine/interactions/lubrication_sphere_full.hpp"
+#include "engine/interactions/lubrication_sphere_lammps.hpp"
+#include "engine/interactions/lubrication_sphere_published.hpp"
 
 namespace froth {
 
 struct Case;
 
-// One pair as the laws see it: centre distance r, the surface gap after the gap floor, and the two
-// radii (particle 1 = i, particle 2 = j; r points from 1 to 2).
-struct PairGeometry {
-  double r = 0;
-  double gap = 0;
-  double radius_1 = 0;
-  double radius_2 = 0;
+template <class... Models>
+struct LubricationModelList {};
+
+// The registry: every lubrication model, by (particle kind, JSON name). Adding a model is its header,
+// its include above and one entry here.
+using LubricationModels =
+    LubricationModelList<SphereFull, SphereLammps, SpherePublished, BubbleExact, BubblePublished>;
+
+// The JSON names of one kind's models, in registry order (resolve's accepted values).
+std::vector<std::string> lubrication_model_names(ParticleKind kind);
+
+// Erratum switches (physics.md 9): one term of a model in the other preset's form, applied to its
+// coefficients (lubrication_erratum_switches.cpp). Sphere `full` and `published` share the squeeze and
+// differ in exactly three places, each a factor on one coefficient or the lever.
+struct ErratumSwitches {
+  std::optional<bool> midpoint_lever;  // set: use r/2 (true) or a (false) instead of the model's own
+  double slide_power_of_half_r = 0;    // multiply a_sh by (r/2)^k, k in {-2, 0, 2}
+  double pump_factor = 1;
+  bool own_midpoint = false;           // the model's own lever
+  double radius = 0;                   // the reference radius
+  bool any() const { return midpoint_lever || slide_power_of_half_r != 0 || pump_factor != 1; }
+  void apply(LubricationCoefficients& k, const PairGeometry& pair) const;
 };
 
-// The lever arms of the slide term: l_1 = lever + lever_split, l_2 = lever - lever_split, so `lever`
-// is their mean and 2 lever = l_1 + l_2 multiplies every drive. Equal radii have lever_split 0
-// (physics.md 4's single l); midpoint models keep l_1 + l_2 = r (frame invariant).
-struct LubricationCoefficients {
-  double squeeze = 0;      // a_sq, per relative normal velocity
-  double slide = 0;        // a_sh, per relative tangential velocity at the levers
-  double pump = 0;         // a_pu
-  double twist = 0;        // a_tw
-  double lever = 0;        // (l_1 + l_2) / 2: r/2 (midpoint, frame invariant) or (a_1 + a_2)/2 (contact)
-  double lever_split = 0;  // (l_1 - l_2) / 2
-  double lever_1() const { return lever + lever_split; }
-  double lever_2() const { return lever - lever_split; }
+template <class List>
+struct LubricationVariantOf;
+template <class... Models>
+struct LubricationVariantOf<LubricationModelList<Models...>> {
+  using type = std::variant<Models...>;
 };
 
+// The case's lubrication model with its erratum switches.
 class LubricationModel {
  public:
-  // radius: the case's reference radius (particles.radius), the one the two-argument form assumes.
-  explicit LubricationModel(double radius) : radius_(radius) {}
-  virtual ~LubricationModel() = default;
-  virtual LubricationCoefficients coefficients(const PairGeometry& pair) const = 0;
+  using Variant = LubricationVariantOf<LubricationModels>::type;
+  using Refusal = LubricationRefusal;
+
+  LubricationModel(Variant model, ErratumSwitches switches, double radius)
+      : model_(std::move(model)), switches_(switches), has_switches_(switches.any()), radius_(radius) {}
+
+  LubricationCoefficients coefficients(const PairGeometry& pair) const {
+    LubricationCoefficients k = std::visit([&](const auto& model) { return model.coefficients(pair); }, model_);
+    if (has_switches_) switches_.apply(k, pair);
+    return k;
+  }
   // Two particles of the reference radius: r the centre distance, gap the floored surface gap.
   LubricationCoefficients coefficients(double r, double gap) const { return coefficients({r, gap, radius_, radius_}); }
   // Whether slide/pump/twist can be non-zero (then the particles need spin unknowns).
-  virtual bool couples_rotation() const = 0;
+  bool couples_rotation() const {
+    return std::visit([](const auto& model) { return std::decay_t<decltype(model)>::couples_rotation; }, model_);
+  }
   // The JSON name: full | lammps | published (spheres), exact | published (bubbles).
-  virtual std::string name() const = 0;
+  std::string name() const {
+    return std::visit([](const auto& model) { return std::string(std::decay_t<decltype(model)>::name); }, model_);
+  }
   // Why the model cannot take unequal radii (the case is then refused), or nothing if it can.
-  struct Refusal {
-    std::string path;    // the case key that chose the model, e.g. model.lubrication
-    std::string reason;
-  };
-  virtual std::optional<Refusal> mixed_radii_refusal() const { return std::nullopt; }
+  std::optional<Refusal> mixed_radii_refusal() const;
   double reference_radius() const { return radius_; }
 
- protected:
-  // Both radii equal to the reference radius: the monodisperse formulas apply bit for bit.
-  bool at_reference_radius(const PairGeometry& pair) const {
-    return pair.radius_1 == radius_ && pair.radius_2 == radius_;
-  }
-
  private:
+  Variant model_;
+  ErratumSwitches switches_;
+  bool has_switches_;
   double radius_;
 };
-
-// The gap used in coefficients: h = r - 2a floored by h_min (`always`), or only once r <= 2a
-// (`overlap`). The two-radius form takes h = r - (a_1 + a_2).
-double floored_gap(double r, double radius, double h_min, const std::string& gap_floor);
-double floored_gap(double r, double radius_1, double radius_2, double h_min, const std::string& gap_floor);
 
 // The lever arm a lubrication model carries (physics.md 4): "midpoint" (l_1 + l_2 = r) for sphere
 // `full` and bubble `exact`, "contact" (l_i = a_i) for the others. `model.lever_arm` may switch it (an

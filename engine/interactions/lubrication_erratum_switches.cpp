@@ -7,7 +7,7 @@
 // Bubble `exact` and `published` differ in the squeeze (a model choice) and the lever.
 // Unequal radii (docs/polydispersity-laws.md): the contact lever is l_i = a_i, the midpoint lever of a
 // contact model l_i = r a_i / (a_1 + a_2); the published slide has no two-radius form (refused).
-#include <memory>
+#include <stdexcept>
 
 #include "engine/case/case.hpp"
 #include "engine/interactions/lubrication.hpp"
@@ -15,60 +15,17 @@
 namespace froth {
 namespace {
 
-class ErratumSwitches final : public LubricationModel {
- public:
-  struct Switches {
-    std::optional<bool> midpoint_lever;   // set: use r/2 (true) or a (false) instead of the model's own
-    double slide_power_of_half_r = 0;     // multiply a_sh by (r/2)^k, k in {-2, 0, 2}
-    double pump_factor = 1;
-  };
-
-  ErratumSwitches(std::unique_ptr<LubricationModel> model, double radius, Switches switches)
-      : LubricationModel(radius),
-        model_(std::move(model)),
-        radius_(radius),
-        own_midpoint_(own_lever_arm(model_->name()) == "midpoint"),
-        switches_(switches) {}
-
-  LubricationCoefficients coefficients(const PairGeometry& pair) const override {
-    LubricationCoefficients k = model_->coefficients(pair);
-    if (switches_.midpoint_lever) set_lever(k, pair, *switches_.midpoint_lever);
-    const double r = pair.r;
-    const double half_r_squared = 0.25 * r * r;
-    if (switches_.slide_power_of_half_r > 0) k.slide *= half_r_squared;
-    if (switches_.slide_power_of_half_r < 0) k.slide /= half_r_squared;
-    k.pump *= switches_.pump_factor;
-    return k;
+// Equal radii: r/2 or a (physics.md 4). A switch to the model's own form keeps its levers.
+void set_lever(LubricationCoefficients& k, const PairGeometry& pair, bool midpoint, double radius) {
+  if (at_reference_radius(pair, radius)) {
+    k.lever = midpoint ? 0.5 * pair.r : radius;
+    k.lever_split = 0;
+    return;
   }
-  bool couples_rotation() const override { return model_->couples_rotation(); }
-  std::string name() const override { return model_->name(); }
-  std::optional<Refusal> mixed_radii_refusal() const override {
-    if (switches_.slide_power_of_half_r != 0)
-      return Refusal{"model.sphere_slide",
-                     "the published slide form (a_sh (r/2)^2 applied at the contact point) is monodisperse and "
-                     "has no two-radius form; mixed radii take the full slide"};
-    return model_->mixed_radii_refusal();
-  }
-
- private:
-  // Equal radii: r/2 or a (physics.md 4). A switch to the model's own form keeps its levers.
-  void set_lever(LubricationCoefficients& k, const PairGeometry& pair, bool midpoint) const {
-    if (midpoint == own_midpoint_) return;
-    if (at_reference_radius(pair)) {
-      k.lever = midpoint ? 0.5 * pair.r : radius_;
-      k.lever_split = 0;
-      return;
-    }
-    const double a_1 = pair.radius_1, a_2 = pair.radius_2;
-    k.lever = midpoint ? 0.5 * pair.r : 0.5 * (a_1 + a_2);
-    k.lever_split = midpoint ? 0.5 * pair.r * (a_1 - a_2) / (a_1 + a_2) : 0.5 * (a_1 - a_2);
-  }
-
-  std::unique_ptr<LubricationModel> model_;
-  double radius_;
-  bool own_midpoint_;
-  Switches switches_;
-};
+  const double a_1 = pair.radius_1, a_2 = pair.radius_2;
+  k.lever = midpoint ? 0.5 * pair.r : 0.5 * (a_1 + a_2);
+  k.lever_split = midpoint ? 0.5 * pair.r * (a_1 - a_2) / (a_1 + a_2) : 0.5 * (a_1 - a_2);
+}
 
 // The factor taking a term from the model's own form to the switched one (resolve_case admits only
 // full <-> published and records a switch only where it departs from the model's own form).
@@ -78,6 +35,21 @@ double to_form(const std::optional<std::string>& form, double published_over_ful
 }
 
 }  // namespace
+
+void ErratumSwitches::apply(LubricationCoefficients& k, const PairGeometry& pair) const {
+  if (midpoint_lever && *midpoint_lever != own_midpoint) set_lever(k, pair, *midpoint_lever, radius);
+  const double r = pair.r;
+  const double half_r_squared = 0.25 * r * r;
+  if (slide_power_of_half_r > 0) k.slide *= half_r_squared;
+  if (slide_power_of_half_r < 0) k.slide /= half_r_squared;
+  k.pump *= pump_factor;
+}
+
+GapFloor gap_floor_from_name(const std::string& name) {
+  if (name == "always") return GapFloor::always;
+  if (name == "overlap") return GapFloor::overlap;
+  throw std::invalid_argument("gap_floor must be always | overlap, not '" + name + "'");
+}
 
 std::string own_lever_arm(const std::string& model_name) {
   return model_name == "full" || model_name == "exact" ? "midpoint" : "contact";
@@ -91,15 +63,17 @@ std::string slide_form_of(const Case& c) { return c.model.sphere_slide.value_or(
 
 std::string pump_form_of(const Case& c) { return c.model.sphere_pump.value_or(c.model.lubrication); }
 
-std::unique_ptr<LubricationModel> with_erratum_switches(std::unique_ptr<LubricationModel> model, const Case& c) {
+ErratumSwitches erratum_switches_of(const Case& c, bool own_midpoint) {
   const ModelSpec& m = c.model;
-  if (!m.lever_arm && !m.sphere_slide && !m.sphere_pump) return model;
-  ErratumSwitches::Switches switches;
+  ErratumSwitches switches;
+  switches.own_midpoint = own_midpoint;
+  switches.radius = c.particles.radius;
+  if (!m.lever_arm && !m.sphere_slide && !m.sphere_pump) return switches;
   if (m.lever_arm) switches.midpoint_lever = *m.lever_arm == "midpoint";
   if (m.sphere_slide && *m.sphere_slide != m.lubrication)
     switches.slide_power_of_half_r = *m.sphere_slide == "published" ? 2 : -2;
   switches.pump_factor = to_form(m.sphere_pump, 0.25, m.lubrication);
-  return std::make_unique<ErratumSwitches>(std::move(model), c.particles.radius, switches);
+  return switches;
 }
 
 }  // namespace froth

@@ -1,58 +1,61 @@
-// The explicit table of lubrication models: (particle kind, JSON name) -> factory. Adding a model is
-// one file lubrication_<kind>_<name>.cpp defining its factory, one declaration and one row here.
-#include <array>
+// The registry's run-time side (lubrication.hpp holds the type list): the model a case names, built
+// with its erratum switches, and the names resolve accepts.
 #include <memory>
 #include <string>
-#include <string_view>
+#include <vector>
 
 #include "engine/case/case.hpp"
 #include "engine/interactions/lubrication.hpp"
 
 namespace froth {
 
-std::unique_ptr<LubricationModel> make_sphere_full(const Case& c);
-std::unique_ptr<LubricationModel> make_sphere_lammps(const Case& c);
-std::unique_ptr<LubricationModel> make_sphere_published(const Case& c);
-std::unique_ptr<LubricationModel> make_bubble_exact(const Case& c);
-std::unique_ptr<LubricationModel> make_bubble_published(const Case& c);
-std::unique_ptr<LubricationModel> with_erratum_switches(std::unique_ptr<LubricationModel> model, const Case& c);
+ErratumSwitches erratum_switches_of(const Case& c, bool own_midpoint);
 
 namespace {
 
-struct LubricationEntry {
-  ParticleKind kind;
-  std::string_view name;
-  std::unique_ptr<LubricationModel> (*make)(const Case&);
-};
-
-constexpr std::array lubrication_registry{
-    LubricationEntry{ParticleKind::sphere, "full", make_sphere_full},
-    LubricationEntry{ParticleKind::sphere, "lammps", make_sphere_lammps},
-    LubricationEntry{ParticleKind::sphere, "published", make_sphere_published},
-    LubricationEntry{ParticleKind::bubble, "exact", make_bubble_exact},
-    LubricationEntry{ParticleKind::bubble, "published", make_bubble_published},
-};
-
-std::string known_names(ParticleKind kind) {
-  std::string names;
-  for (const auto& entry : lubrication_registry) {
-    if (entry.kind != kind) continue;
-    if (!names.empty()) names += " | ";
-    names += entry.name;
-  }
+template <class... Models>
+std::vector<std::string> names_of(ParticleKind kind, LubricationModelList<Models...>) {
+  std::vector<std::string> names;
+  ((Models::kind == kind ? void(names.emplace_back(Models::name)) : void()), ...);
   return names;
+}
+
+template <class... Models>
+std::unique_ptr<LubricationModel> make_named(const Case& c, const std::string& name, LubricationModelList<Models...>) {
+  std::unique_ptr<LubricationModel> model;
+  const auto try_model = [&]<class Model>(Model*) {
+    if (model || Model::kind != c.particles.kind || Model::name != name) return;
+    model = std::make_unique<LubricationModel>(Model(c), erratum_switches_of(c, Model::midpoint_lever),
+                                               c.particles.radius);
+  };
+  (try_model(static_cast<Models*>(nullptr)), ...);
+  return model;
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string text;
+  for (const std::string& name : names) text += (text.empty() ? "" : " | ") + name;
+  return text;
 }
 
 }  // namespace
 
+std::vector<std::string> lubrication_model_names(ParticleKind kind) { return names_of(kind, LubricationModels{}); }
+
 std::unique_ptr<LubricationModel> make_lubrication_model(const Case& c) {
   const ParticleKind kind = c.particles.kind;
   const std::string& name = kind == ParticleKind::sphere ? c.model.lubrication : c.model.bubble_squeeze;
-  for (const auto& entry : lubrication_registry) {
-    if (entry.kind == kind && entry.name == name) return with_erratum_switches(entry.make(c), c);
-  }
+  if (auto model = make_named(c, name, LubricationModels{})) return model;
   const std::string path = kind == ParticleKind::sphere ? "model.lubrication" : "model.bubble_squeeze";
-  throw CaseError(path, "unknown model '" + name + "' (" + known_names(kind) + ")");
+  throw CaseError(path, "unknown model '" + name + "' (" + joined(lubrication_model_names(kind)) + ")");
+}
+
+std::optional<LubricationModel::Refusal> LubricationModel::mixed_radii_refusal() const {
+  if (switches_.slide_power_of_half_r != 0)
+    return Refusal{"model.sphere_slide",
+                   "the published slide form (a_sh (r/2)^2 applied at the contact point) is monodisperse and "
+                   "has no two-radius form; mixed radii take the full slide"};
+  return std::visit([](const auto& model) { return model.mixed_radii_refusal(); }, model_);
 }
 
 }  // namespace froth

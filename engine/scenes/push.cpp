@@ -11,6 +11,7 @@
 
 #include "engine/case/presets.hpp"
 #include "engine/dynamics/dynamics.hpp"
+#include "engine/interactions/elastic.hpp"
 #include "engine/io/h5md.hpp"
 #include "engine/scenes/progress.hpp"
 #include "engine/scenes/result_common.hpp"
@@ -47,6 +48,12 @@ struct PushFrame {
   }
 };
 
+// The elastic law's deflection cap, or none when the law is off.
+double elastic_delta_max(const Case& c) {
+  const Json* elastic = c.model.direct_force(ElasticDeflection::name);
+  return elastic ? elastic->at("delta_max").get<double>() : INFINITY;
+}
+
 // Distances and the deflection of one state.
 struct PushGeometry {
   std::array<double, 6> distance{};
@@ -58,7 +65,7 @@ class PushMeasure {
  public:
   explicit PushMeasure(const Case& c)
       : a_(c.particles.radius), h_min_(c.model.h_min),
-        delta_max_(c.model.elastic ? c.model.elastic->delta_max : INFINITY) {}
+        delta_max_(elastic_delta_max(c)) {}
 
   PushGeometry measure(const Dynamics& dynamics) const {
     const Positions& x = dynamics.positions();

@@ -6,6 +6,7 @@
 
 #include "engine/config/size_distribution.hpp"
 #include "engine/dynamics/block_kernels.hpp"
+#include "engine/interactions/direct_force.hpp"
 #include "engine/interactions/lubrication.hpp"
 #include "engine/version.hpp"
 
@@ -50,7 +51,7 @@ void sphere_defects(const Case& c, Json& list) {
     list.push_back("contact-point lever l = a, not r/2: the slide drive is not frame invariant");
   // Lubrication with a gap floor cannot keep sheared spheres apart (physics.md 6). The two-body
   // scenes push on purpose and report their overlaps.
-  if (!c.model.repulsion && c.scene == "shear")
+  if (!c.model.direct_force(ContactRepulsion::name) && c.scene == "shear")
     list.push_back("no contact repulsion: sheared spheres interpenetrate (paper's code relied on the gap floor)");
 }
 
@@ -60,10 +61,9 @@ Json known_defects(const Case& c) {
     bubble_defects(c, list);
   else
     sphere_defects(c, list);
-  if (c.model.elastic && c.model.elastic->sign == "published")
-    list.push_back("elastic deflection force attractive (sign as coded)");
-  if (c.model.elastic && c.model.elastic->onset == "overlap")
-    list.push_back("elastic force only on overlap (Eq. 3.14c as coded)");
+  // Each direct force law lists its own (engine/interactions/<law>.hpp).
+  for (const DirectLawSchema& law : direct_law_schemas())
+    if (const Json* params = c.model.direct_force(law.name); params && law.known_defects) law.known_defects(*params, list);
   return list;
 }
 

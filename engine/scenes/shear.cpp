@@ -3,12 +3,14 @@
 // particle stress every run.sample_every steps, reports the steady relative viscosity, writes an H5MD
 // trajectory every output.trajectory_every steps and a checkpoint every output.checkpoint_every steps
 // (and when asked to stop), and resumes from a checkpoint of the same case bit for bit.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <optional>
 
 #include "engine/dynamics/dynamics.hpp"
+#include "engine/interactions/direct_force.hpp"
 #include "engine/io/checkpoint.hpp"
 #include "engine/io/h5md.hpp"
 #include "engine/observables/structure.hpp"
@@ -43,13 +45,37 @@ ViscositySample sample_viscosity(const Dynamics& dynamics, const Case& c, double
   sample.parts["solvent"] = 1.0;
   sample.parts["stresslet"] = stress.stresslet(0, 1) / scale;
   sample.parts["lubrication"] = stress.lubrication(0, 1) / scale;
-  for (const char* name : {"lj", "elastic", "repulsion"}) {
-    const auto it = stress.direct.find(name);
-    sample.parts[name] = it == stress.direct.end() ? 0.0 : it->second(0, 1) / scale;
+  for (const DirectLawSchema& law : direct_law_schemas()) {  // every law has a part, 0 when off
+    const auto it = stress.direct.find(law.name);
+    sample.parts[law.name] = it == stress.direct.end() ? 0.0 : it->second(0, 1) / scale;
   }
   sample.eta_r = 1.0 + stress.total()(0, 1) / scale;
   return sample;
 }
+
+// Mixed radii: how many lubricated pairs had a coefficient set to zero (beyond the pair's own
+// near-field validity inside h_cut, docs/polydispersity-laws.md), over the sampled steps.
+class ZeroedCoefficientStatistics {
+ public:
+  void add(const PairStatistics& pairs) {
+    ++samples_;
+    total_ += pairs.pairs_with_zeroed_coefficient;
+    max_ = std::max(max_, pairs.pairs_with_zeroed_coefficient);
+  }
+  Json to_json() const {
+    return {{"max", max_}, {"mean", samples_ ? static_cast<double>(total_) / static_cast<double>(samples_) : 0.0}};
+  }
+  Json state() const { return {samples_, total_, max_}; }
+  void restore(const Json& state) {
+    samples_ = state.at(0);
+    total_ = state.at(1);
+    max_ = state.at(2);
+  }
+
+ private:
+  std::int64_t samples_ = 0, total_ = 0;
+  int max_ = 0;
+};
 
 // The state a trajectory frame shows: captured before the step that measures its stress.
 struct FrameCapture {
@@ -139,6 +165,7 @@ class ShearRun {
   void record_sample(double strain) {
     samples_.push_back(sample_viscosity(*dynamics_, case_, strain));
     overlaps_.add(dynamics_->pair_statistics(), dynamics_->radii());
+    zeroed_.add(dynamics_->pair_statistics());
     if (!std::isfinite(samples_.back().eta_r))
       throw SimulationFailure("non-finite stress at strain " + std::to_string(strain));
     if (!context_.progress) return;
@@ -181,6 +208,7 @@ class ShearRun {
     return {{"samples", samples},
             {"solver", solver_.state()},
             {"overlaps", overlaps_.state()},
+            {"zeroed_coefficients", zeroed_.state()},
             {"wall_seconds", wall_seconds_},
             {"cpu_seconds", cpu_seconds_}};
   }
@@ -224,6 +252,7 @@ class ShearRun {
       samples_.push_back({s.at(0).get<double>(), s.at(1).get<double>(), s.at(2).get<std::map<std::string, double>>()});
     solver_.restore(statistics.at("solver"));
     overlaps_.restore(statistics.at("overlaps"));
+    if (statistics.contains("zeroed_coefficients")) zeroed_.restore(statistics.at("zeroed_coefficients"));
     wall_seconds_ = statistics.at("wall_seconds");
     cpu_seconds_ = statistics.at("cpu_seconds");
   }
@@ -243,6 +272,7 @@ class ShearRun {
     result_["strain"] = dynamics_->box().strain();
     result_["min_gap"] = finite_or_null(overlaps_.min_gap());
     result_["overlaps"] = overlaps_.to_json(dynamics_->radii());
+    result_["pairs_with_zeroed_coefficient"] = zeroed_.to_json();
     result_["solver"] = solver_.to_json();
     result_["neighbour_rebuilds"] = dynamics_->neighbour_rebuilds();
     result_["wall_seconds"] = wall_seconds_;
@@ -298,6 +328,7 @@ class ShearRun {
   std::vector<ViscositySample> samples_;
   SolverStatistics solver_;
   OverlapStatistics overlaps_;
+  ZeroedCoefficientStatistics zeroed_;
   double setup_seconds_ = 0, wall_seconds_ = 0, cpu_seconds_ = 0;
   bool interrupted_ = false;
 };

@@ -118,7 +118,7 @@ class PairGapStepper final : public GapStepper {
  public:
   PairGapStepper(const Case& c, double initial_gap, double force)
       : case_(c), radii_(body_radii(c)), force_(force), gap_(initial_gap), saved_gap_(initial_gap),
-        lubrication_(make_lubrication_model(c)), direct_(make_direct_forces(c)),
+        lubrication_(make_lubrication_model(c)), gap_floor_(gap_floor_from_name(c.model.gap_floor)), direct_(c),
         drag_(pair_drag(c, radii_)) {
     note_statistics();
   }
@@ -126,10 +126,11 @@ class PairGapStepper final : public GapStepper {
   SolveReport step(double dt) override {
     const double r = radii_.contact() + gap_;
     const double a_1 = radii_.first, a_2 = radii_.second;
-    const double floored = floored_gap(r, a_1, a_2, case_.model.h_min, case_.model.gap_floor);
+    const double floored = floored_gap(r, a_1, a_2, case_.model.h_min, gap_floor_);
     double direct = 0;
-    for (const auto& law : direct_)
-      if (r < law->cutoff(a_1, a_2)) direct += law->normal_force(r, a_1, a_2);
+    direct_.for_each([&](const auto& law, std::size_t) {
+      if (r < law.cutoff(a_1, a_2)) direct += law.normal_force(r, a_1, a_2);
+    });
     const double resistance = 2 * lubrication_->coefficients(PairGeometry{r, floored, a_1, a_2}).squeeze + drag_;
     gap_ -= dt * 2 * (force_ - direct) / resistance;
     note_statistics();
@@ -147,9 +148,8 @@ class PairGapStepper final : public GapStepper {
   }
   const PairStatistics& pair_statistics() const override { return statistics_; }
   Json active_terms() const override {
-    Json terms = {{"lubrication", lubrication_->name()}, {"far_field", case_.model.far_field},
-                  {"integration", "pair"}, {"lj", false}, {"elastic", false}, {"repulsion", false}};
-    for (const auto& law : direct_) terms[law->name()] = true;
+    Json terms = {{"lubrication", lubrication_->name()}, {"far_field", case_.model.far_field}, {"integration", "pair"}};
+    for (const DirectLawSchema& law : direct_law_schemas()) terms[law.name] = direct_.has(law.name);
     return terms;
   }
 
@@ -174,15 +174,17 @@ class PairGapStepper final : public GapStepper {
     statistics_.min_contact_ratio = r / contact;
     statistics_.overlapping_pairs = r < contact ? 1 : 0;
     statistics_.deepest_overlap = std::max(0.0, contact - r);
-    for (const auto& law : direct_)
-      if (law->at_cap(r, radii_.first, radii_.second)) statistics_.pairs_at_cap = 1;
+    direct_.for_each([&](const auto& law, std::size_t) {
+      if (law.at_cap(r, radii_.first, radii_.second)) statistics_.pairs_at_cap = 1;
+    });
   }
 
   const Case& case_;
   BodyRadii radii_;
   double force_, gap_, saved_gap_;
   std::unique_ptr<LubricationModel> lubrication_;
-  std::vector<std::unique_ptr<DirectForceLaw>> direct_;
+  GapFloor gap_floor_;
+  DirectForceSet direct_;
   double drag_;
   PairStatistics statistics_;
 };
@@ -239,7 +241,7 @@ class GapSeries {
 };
 
 bool direct_force_on(const Case& c) {
-  return c.model.lj.has_value() || c.model.elastic.has_value() || c.model.repulsion.has_value();
+  return !c.model.direct_forces.empty();
 }
 
 struct SqueezeEnd {

@@ -27,7 +27,7 @@ void expect_force_is_minus_energy_gradient(const DirectForceLaw& law, double r, 
 
 Case with_lj(double epsilon, double sigma, double cutoff) {
   Case c = bubble_case("exact", "bubble");
-  c.model.lj = LennardJonesParams{.epsilon = epsilon, .sigma = sigma, .cutoff = cutoff};
+  c.model.direct_forces["lj"] = {{"epsilon", epsilon}, {"sigma", sigma}, {"cutoff", cutoff}};
   return c;
 }
 
@@ -69,7 +69,7 @@ TEST(LennardJones96, FormulaInsideAndNothingBeyondTheCutoff) {
 Case with_elastic(double a, const std::string& onset, const std::string& sign) {
   Case c = bubble_case("exact", "bubble", a);
   c.model.h_min = 0.01 * a;
-  c.model.elastic = ElasticParams{.E = 100, .delta_max = 0.05 * a, .onset = onset, .sign = sign};
+  c.model.direct_forces["elastic"] = {{"E", 100}, {"delta_max", 0.05 * a}, {"onset", onset}, {"sign", sign}};
   return c;
 }
 
@@ -143,7 +143,7 @@ TEST(ElasticDeflection, ForceIsMinusEnergyGradientBelowAndBeyondTheCap) {
 
 Case with_repulsion(double a, double strength, double kappa, double range) {
   Case c = sphere_case("full", a);
-  c.model.repulsion = RepulsionParams{.strength = strength, .kappa = kappa, .range = range};
+  c.model.direct_forces["repulsion"] = {{"strength", strength}, {"kappa", kappa}, {"range", range}};
   return c;
 }
 
@@ -168,13 +168,13 @@ TEST(ContactRepulsion, YukawaColloidFormulaIncludingOverlap) {
 TEST(DirectForceRegistry, OnlyActiveLawsInOrder) {
   Case c = bubble_case("exact", "bubble", 0.7);
   EXPECT_TRUE(make_direct_forces(c).empty());
-  c.model.lj = LennardJonesParams{.epsilon = 0.0, .sigma = 1.26, .cutoff = 3.15};
-  c.model.elastic = ElasticParams{.E = 0.0, .delta_max = 0.035};
-  c.model.repulsion = RepulsionParams{.strength = 0.0, .kappa = 70, .range = 0.084};
+  c.model.direct_forces["lj"] = {{"epsilon", 0.0}, {"sigma", 1.26}, {"cutoff", 3.15}};
+  c.model.direct_forces["elastic"] = {{"E", 0.0}, {"delta_max", 0.035}, {"onset", "film"}, {"sign", "repulsive"}};
+  c.model.direct_forces["repulsion"] = {{"strength", 0.0}, {"kappa", 70}, {"range", 0.084}};
   EXPECT_TRUE(make_direct_forces(c).empty()) << "zero strength is off";
-  c.model.lj->epsilon = 0.008;
-  c.model.elastic->E = 100;
-  c.model.repulsion->strength = 50;
+  c.model.direct_forces["lj"]["epsilon"] = 0.008;
+  c.model.direct_forces["elastic"]["E"] = 100;
+  c.model.direct_forces["repulsion"]["strength"] = 50;
   const auto laws = make_direct_forces(c);
   ASSERT_EQ(laws.size(), 3u);
   EXPECT_EQ(laws[0]->name(), "lj");

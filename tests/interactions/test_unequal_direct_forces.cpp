@@ -51,7 +51,7 @@ void expect_swap_symmetric_and_reducing(const DirectForceLaw& law, const std::ve
 TEST(UnequalLennardJones96, SigmaAndCutoffScaleWithThePairsMeanDiameter) {
   const double eps = 0.3, sigma = 1.8 * a, cut = 2.5 * sigma;
   Case c = bubble_case("exact", "bubble", a);
-  c.model.lj = LennardJonesParams{.epsilon = eps, .sigma = sigma, .cutoff = cut};
+  c.model.direct_forces["lj"] = {{"epsilon", eps}, {"sigma", sigma}, {"cutoff", cut}};
   const auto lj = only_law(c);
   ASSERT_TRUE(lj);
   const double scale = (a_1 + a_2) / (2 * a);
@@ -79,7 +79,7 @@ TEST(UnequalElasticDeflection, FilmAtTheContactDistanceWithTheReducedContactRadi
   const double h_min = 0.01 * a, delta_max = 0.05 * a, E = 100;
   for (const std::string onset : {"film", "overlap"}) {
     Case c = bubble_case("exact", "bubble", a);
-    c.model.elastic = ElasticParams{.E = E, .delta_max = delta_max, .onset = onset, .sign = "repulsive"};
+    c.model.direct_forces["elastic"] = {{"E", E}, {"delta_max", delta_max}, {"onset", onset}, {"sign", "repulsive"}};
     const auto law = only_law(c);
     ASSERT_TRUE(law);
     const double contact = a_1 + a_2;
@@ -100,7 +100,7 @@ TEST(UnequalElasticDeflection, FilmAtTheContactDistanceWithTheReducedContactRadi
 TEST(UnequalContactRepulsion, ActsOnTheSurfaceGapWithUnchangedStrengthAndRange) {
   const double A = 50, kappa = 50 / a, range = 0.12 * a;
   Case c = sphere_case("full", a);
-  c.model.repulsion = RepulsionParams{.strength = A, .kappa = kappa, .range = range};
+  c.model.direct_forces["repulsion"] = {{"strength", A}, {"kappa", kappa}, {"range", range}};
   const auto law = only_law(c);
   ASSERT_TRUE(law);
   const double contact = a_1 + a_2;

@@ -40,7 +40,7 @@ double elastic_part(const Case& c) {
 }  // namespace
 
 TEST(ElasticPart, VanishesAtZeroModulusAndIsLinearInE) {
-  EXPECT_FALSE(film_pair({{"E", 0}}).model.elastic.has_value());  // E = 0 is no law
+  EXPECT_FALSE(film_pair({{"E", 0}}).model.direct_force("elastic"));  // E = 0 is no law
   EXPECT_EQ(elastic_part(film_pair({{"E", 0}})), 0.0);
   const double e10 = elastic_part(film_pair({{"E", 10}}));
   const double e100 = elastic_part(film_pair({{"E", 100}}));

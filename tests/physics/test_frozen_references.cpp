@@ -215,7 +215,8 @@ TEST(FrozenReferenceData, CoversEveryModelAndTheLeesEdwardsShift) {
     models.insert((c.is_bubble() ? "bubble " + c.model.bubble_squeeze : "sphere " + c.model.lubrication));
     floors.insert(c.model.gap_floor);
     far_fields.insert(c.model.far_field);
-    if (c.model.elastic) elastic_variants.insert(c.model.elastic->onset + "/" + c.model.elastic->sign);
+    if (const Json* elastic = c.model.direct_force("elastic"))
+      elastic_variants.insert(elastic->at("onset").get<std::string>() + "/" + elastic->at("sign").get<std::string>());
     for (const auto& [name, value] : entry.at("solve").at("eta_r_parts").items())
       if (value.get<double>() != 0) laws.insert(name);
     EXPECT_NE(std::fmod(entry.at("initial_strain").get<double>() * c.particles.box_lengths[1],

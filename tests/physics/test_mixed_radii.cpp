@@ -131,14 +131,15 @@ TEST(MixedRadii, MixedSpheresParticleStressAndRepulsionHandSum) {
   const Case c = load_case(small_case("sphere", 0.54, x, 6.0));
   Dynamics d(c, box_of(c), x, radii);
   d.step(true);
-  const RepulsionParams& p = *c.model.repulsion;
+  const Json& p = *c.model.direct_force("repulsion");
+  const double range = p.at("range"), strength = p.at("strength"), kappa = p.at("kappa");
   Mat3 repulsion = Mat3::Zero();
   for (std::size_t i = 0; i < x.size(); ++i)
     for (std::size_t k = i + 1; k < x.size(); ++k) {
       const Vec3 r = x[k] - x[i];
       const double h = r.norm() - radii[i] - radii[k];
-      if (h >= p.range) continue;
-      repulsion += r * (-p.strength * std::exp(-p.kappa * h) * r.normalized()).transpose();
+      if (h >= range) continue;
+      repulsion += r * (-strength * std::exp(-kappa * h) * r.normalized()).transpose();
     }
   const double V = d.box().volume();
   EXPECT_LT(relative_difference(d.stress().direct.at("repulsion"), repulsion / V), 1e-12);

@@ -1,3 +1,4 @@
+#pragma once
 // Sphere `lammps` (physics.md 4): stock LAMMPS `pair lubricate` with flaglog 1. No xi L terms, a
 // quarter of the Jeffrey-Onishi pump log term, contact-point levers l_i = a_i.
 // Unequal radii (docs/polydispersity-laws.md): the same terms, each with its Jeffrey-Onishi radius
@@ -5,23 +6,25 @@
 // slide log; lubricate/poly itself differs from lubricate at equal radii and is not reciprocal at
 // unequal ones, so froth reduces to lubricate instead.
 #include <cmath>
-#include <memory>
 
 #include "engine/case/case.hpp"
 #include "engine/interactions/jeffrey_onishi.hpp"
-#include "engine/interactions/lubrication.hpp"
+#include "engine/interactions/lubrication_model.hpp"
 #include "engine/interactions/sphere_squeeze.hpp"
 
 namespace froth {
-namespace {
 
-class SphereLammps final : public LubricationModel {
+class SphereLammps {
  public:
-  SphereLammps(double radius, double viscosity)
-      : LubricationModel(radius), k_(radius, viscosity) {}
+  static constexpr ParticleKind kind = ParticleKind::sphere;
+  static constexpr std::string_view name = "lammps";
+  static constexpr bool couples_rotation = true;
+  static constexpr bool midpoint_lever = false;
 
-  LubricationCoefficients coefficients(const PairGeometry& pair) const override {
-    if (!at_reference_radius(pair)) return unequal(pair);
+  explicit SphereLammps(const Case& c) : k_(c.particles.radius, c.flow.viscosity) {}
+
+  LubricationCoefficients coefficients(const PairGeometry& pair) const {
+    if (!at_reference_radius(pair, k_.radius)) return unequal(pair);
     const double xi = pair.gap * k_.inv_radius;
     const double L = -std::log(xi);
     return {.squeeze = k_.squeeze * (0.25 / xi + (9.0 / 40.0) * L),
@@ -30,8 +33,7 @@ class SphereLammps final : public LubricationModel {
             .twist = 0.0,
             .lever = k_.radius};
   }
-  bool couples_rotation() const override { return true; }
-  std::string name() const override { return "lammps"; }
+  std::optional<LubricationRefusal> mixed_radii_refusal() const { return std::nullopt; }
 
  private:
   LubricationCoefficients unequal(const PairGeometry& pair) const {
@@ -48,11 +50,5 @@ class SphereLammps final : public LubricationModel {
 
   SphereScales k_;
 };
-
-}  // namespace
-
-std::unique_ptr<LubricationModel> make_sphere_lammps(const Case& c) {
-  return std::make_unique<SphereLammps>(c.particles.radius, c.flow.viscosity);
-}
 
 }  // namespace froth

@@ -1,26 +1,29 @@
+#pragma once
 // Sphere `full` (physics.md 4, the default): Jeffrey-Onishi singular terms with their xi L parts and
 // a midpoint lever (l_1 + l_2 = r), which makes the pair's relative velocities frame invariant. Equal
 // radii: l_1 = l_2 = r/2. Unequal radii (docs/polydispersity-laws.md): the same terms for the radius
 // ratio (jeffrey_onishi.hpp), and the lever split at which the slide and pump reproduce Jeffrey and
 // Onishi's Y^B and Y^C as well as Y^A.
 #include <cmath>
-#include <memory>
 
 #include "engine/case/case.hpp"
 #include "engine/interactions/jeffrey_onishi.hpp"
-#include "engine/interactions/lubrication.hpp"
+#include "engine/interactions/lubrication_model.hpp"
 #include "engine/interactions/sphere_squeeze.hpp"
 
 namespace froth {
-namespace {
 
-class SphereFull final : public LubricationModel {
+class SphereFull {
  public:
-  SphereFull(double radius, double viscosity)
-      : LubricationModel(radius), k_(radius, viscosity) {}
+  static constexpr ParticleKind kind = ParticleKind::sphere;
+  static constexpr std::string_view name = "full";
+  static constexpr bool couples_rotation = true;
+  static constexpr bool midpoint_lever = true;
 
-  LubricationCoefficients coefficients(const PairGeometry& pair) const override {
-    if (!at_reference_radius(pair)) return unequal(pair);
+  explicit SphereFull(const Case& c) : k_(c.particles.radius, c.flow.viscosity) {}
+
+  LubricationCoefficients coefficients(const PairGeometry& pair) const {
+    if (!at_reference_radius(pair, k_.radius)) return unequal(pair);
     const double xi = pair.gap * k_.inv_radius;
     const double L = -std::log(xi);
     return {.squeeze = k_.squeeze * three_term_squeeze_factor(xi, L),
@@ -29,8 +32,7 @@ class SphereFull final : public LubricationModel {
             .twist = 0.0,
             .lever = 0.5 * pair.r};
   }
-  bool couples_rotation() const override { return true; }
-  std::string name() const override { return "full"; }
+  std::optional<LubricationRefusal> mixed_radii_refusal() const { return std::nullopt; }
 
  private:
   LubricationCoefficients unequal(const PairGeometry& pair) const {
@@ -47,11 +49,5 @@ class SphereFull final : public LubricationModel {
 
   SphereScales k_;
 };
-
-}  // namespace
-
-std::unique_ptr<LubricationModel> make_sphere_full(const Case& c) {
-  return std::make_unique<SphereFull>(c.particles.radius, c.flow.viscosity);
-}
 
 }  // namespace froth

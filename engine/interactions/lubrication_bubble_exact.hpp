@@ -1,3 +1,4 @@
+#pragma once
 // Bubble `exact` (physics.md 4, the default): the two-bubble squeeze resistance per relative velocity,
 // pi mu a [L + 2 (gamma_E + ln 2)], minus the two isolated drags the far field already applies
 // (R0_dilute / 2 per relative velocity). Midpoint lever l_1 + l_2 = r (frame invariant drive).
@@ -5,35 +6,42 @@
 // C(beta)] (bubble_squeeze.hpp) minus the isolated drags in series, R* = R0_1 R0_2 / (R0_1 + R0_2) =
 // (R0_dilute / a) a*, with levers l_i = r a_i / (a_1 + a_2) (only their sum r acts: no slide).
 #include <cmath>
-#include <memory>
 
 #include "engine/case/case.hpp"
 #include "engine/interactions/bubble_squeeze.hpp"
 #include "engine/interactions/far_field.hpp"
-#include "engine/interactions/lubrication.hpp"
+#include "engine/interactions/lubrication_model.hpp"
 
 namespace froth {
-namespace {
 
-class BubbleExact final : public LubricationModel {
+class BubbleExact {
  public:
+  static constexpr ParticleKind kind = ParticleKind::bubble;
+  static constexpr std::string_view name = "exact";
+  static constexpr bool couples_rotation = false;
+  static constexpr bool midpoint_lever = true;
+
+  // The dilute (phi = 0) drag: c0 matches the two-body limit, where the phi corrections vanish.
+  explicit BubbleExact(const Case& c)
+      : BubbleExact(c.particles.radius, c.flow.viscosity,
+                    far_field_coefficients(c.model.far_field, c.particles.radius, c.flow.viscosity, 0.0).drag) {}
+
+  LubricationCoefficients coefficients(const PairGeometry& pair) const {
+    if (!at_reference_radius(pair, radius_)) return unequal(pair);
+    const double L = -std::log(pair.gap * inv_radius_);
+    return {.squeeze = squeeze_scale_ * (L + c0_), .slide = 0, .pump = 0, .twist = 0, .lever = 0.5 * pair.r};
+  }
+  std::optional<LubricationRefusal> mixed_radii_refusal() const { return std::nullopt; }
+
+ private:
   BubbleExact(double radius, double viscosity, double dilute_drag)
-      : LubricationModel(radius),
+      : radius_(radius),
         inv_radius_(1.0 / radius),
         squeeze_scale_(pi * viscosity * radius),
         c0_(2.0 * (euler_gamma + std::log(2.0)) - dilute_drag / (2.0 * pi * viscosity * radius)),
         two_pi_mu_(2.0 * pi * viscosity),
         drag_in_series_(dilute_drag / (2.0 * pi * viscosity * radius)) {}
 
-  LubricationCoefficients coefficients(const PairGeometry& pair) const override {
-    if (!at_reference_radius(pair)) return unequal(pair);
-    const double L = -std::log(pair.gap * inv_radius_);
-    return {.squeeze = squeeze_scale_ * (L + c0_), .slide = 0, .pump = 0, .twist = 0, .lever = 0.5 * pair.r};
-  }
-  bool couples_rotation() const override { return false; }
-  std::string name() const override { return "exact"; }
-
- private:
   LubricationCoefficients unequal(const PairGeometry& pair) const {
     const double a_1 = pair.radius_1, a_2 = pair.radius_2;
     const double reduced_radius = a_1 * a_2 / (a_1 + a_2);
@@ -48,16 +56,7 @@ class BubbleExact final : public LubricationModel {
             .lever_split = 0.5 * pair.r * (a_1 - a_2) / (a_1 + a_2)};
   }
 
-  double inv_radius_, squeeze_scale_, c0_, two_pi_mu_, drag_in_series_;
+  double radius_, inv_radius_, squeeze_scale_, c0_, two_pi_mu_, drag_in_series_;
 };
-
-}  // namespace
-
-std::unique_ptr<LubricationModel> make_bubble_exact(const Case& c) {
-  // The dilute (phi = 0) drag: c0 matches the two-body limit, where the phi corrections vanish.
-  const double dilute_drag =
-      far_field_coefficients(c.model.far_field, c.particles.radius, c.flow.viscosity, 0.0).drag;
-  return std::make_unique<BubbleExact>(c.particles.radius, c.flow.viscosity, dilute_drag);
-}
 
 }  // namespace froth

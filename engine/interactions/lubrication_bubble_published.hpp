@@ -1,29 +1,32 @@
+#pragma once
 // Bubble `published` (paper Eq. 3.8 as coded, physics.md 4 and 9): twice the exact two-bubble squeeze
 // resistance per relative velocity (Eq. 3.6 is per each bubble's speed), contact-point lever l = a
 // because it ran inside LAMMPS. Unequal radii (docs/polydispersity-laws.md): the same misreading of
 // the unequal exact resistance, 2 x 2 pi mu a* [ln(a*/h) + C(beta)], levers l_i = a_i.
 #include <cmath>
-#include <memory>
 
 #include "engine/case/case.hpp"
 #include "engine/interactions/bubble_squeeze.hpp"
-#include "engine/interactions/lubrication.hpp"
+#include "engine/interactions/lubrication_model.hpp"
 
 namespace froth {
-namespace {
 
-class BubblePublished final : public LubricationModel {
+class BubblePublished {
  public:
-  BubblePublished(double radius, double viscosity)
-      : LubricationModel(radius),
-        radius_(radius),
-        inv_radius_(1.0 / radius),
-        squeeze_scale_(pi * viscosity * radius),
-        constant_(4.0 * (euler_gamma + std::log(2.0))),
-        four_pi_mu_(4.0 * pi * viscosity) {}
+  static constexpr ParticleKind kind = ParticleKind::bubble;
+  static constexpr std::string_view name = "published";
+  static constexpr bool couples_rotation = false;
+  static constexpr bool midpoint_lever = false;
 
-  LubricationCoefficients coefficients(const PairGeometry& pair) const override {
-    if (!at_reference_radius(pair)) return unequal(pair);
+  explicit BubblePublished(const Case& c)
+      : radius_(c.particles.radius),
+        inv_radius_(1.0 / radius_),
+        squeeze_scale_(pi * c.flow.viscosity * radius_),
+        constant_(4.0 * (euler_gamma + std::log(2.0))),
+        four_pi_mu_(4.0 * pi * c.flow.viscosity) {}
+
+  LubricationCoefficients coefficients(const PairGeometry& pair) const {
+    if (!at_reference_radius(pair, radius_)) return unequal(pair);
     const double L = -std::log(pair.gap * inv_radius_);
     return {.squeeze = squeeze_scale_ * (2.0 * L + constant_),
             .slide = 0,
@@ -31,8 +34,7 @@ class BubblePublished final : public LubricationModel {
             .twist = 0,
             .lever = radius_};
   }
-  bool couples_rotation() const override { return false; }
-  std::string name() const override { return "published"; }
+  std::optional<LubricationRefusal> mixed_radii_refusal() const { return std::nullopt; }
 
  private:
   LubricationCoefficients unequal(const PairGeometry& pair) const {
@@ -48,11 +50,5 @@ class BubblePublished final : public LubricationModel {
 
   double radius_, inv_radius_, squeeze_scale_, constant_, four_pi_mu_;
 };
-
-}  // namespace
-
-std::unique_ptr<LubricationModel> make_bubble_published(const Case& c) {
-  return std::make_unique<BubblePublished>(c.particles.radius, c.flow.viscosity);
-}
 
 }  // namespace froth

@@ -1,25 +1,28 @@
+#pragma once
 // Sphere `published` (physics.md 4 and 9): the paper's modified LAMMPS code. Its slide coefficient
 // carries (r/2)^2 with r in length units (right for the angular form of Eq. 3.1) but is applied per
 // velocity at the contact point l = a: dimensionally inconsistent, kept to reproduce the paper. It has
 // no two-radius reading (docs/polydispersity-laws.md), so mixed radii are refused.
 #include <cmath>
-#include <memory>
 #include <stdexcept>
 
 #include "engine/case/case.hpp"
-#include "engine/interactions/lubrication.hpp"
+#include "engine/interactions/lubrication_model.hpp"
 #include "engine/interactions/sphere_squeeze.hpp"
 
 namespace froth {
-namespace {
 
-class SpherePublished final : public LubricationModel {
+class SpherePublished {
  public:
-  SpherePublished(double radius, double viscosity)
-      : LubricationModel(radius), k_(radius, viscosity) {}
+  static constexpr ParticleKind kind = ParticleKind::sphere;
+  static constexpr std::string_view name = "published";
+  static constexpr bool couples_rotation = true;
+  static constexpr bool midpoint_lever = false;
 
-  LubricationCoefficients coefficients(const PairGeometry& pair) const override {
-    if (!at_reference_radius(pair))
+  explicit SpherePublished(const Case& c) : k_(c.particles.radius, c.flow.viscosity) {}
+
+  LubricationCoefficients coefficients(const PairGeometry& pair) const {
+    if (!at_reference_radius(pair, k_.radius))
       throw std::logic_error("sphere lubrication published evaluated at unequal radii (refused at set-up)");
     const double xi = pair.gap * k_.inv_radius;
     const double L = -std::log(xi);
@@ -30,22 +33,14 @@ class SpherePublished final : public LubricationModel {
             .twist = 0.0,
             .lever = k_.radius};
   }
-  bool couples_rotation() const override { return true; }
-  std::string name() const override { return "published"; }
-  std::optional<Refusal> mixed_radii_refusal() const override {
-    return Refusal{"model.lubrication",
-                   "published (the paper's sphere model, slide coefficient pi mu a L (r/2)^2 applied at the "
-                   "contact point) is monodisperse and has no two-radius form; mixed radii take full | lammps"};
+  std::optional<LubricationRefusal> mixed_radii_refusal() const {
+    return LubricationRefusal{"model.lubrication",
+                              "published (the paper's sphere model, slide coefficient pi mu a L (r/2)^2 applied at the "
+                              "contact point) is monodisperse and has no two-radius form; mixed radii take full | lammps"};
   }
 
  private:
   SphereScales k_;
 };
-
-}  // namespace
-
-std::unique_ptr<LubricationModel> make_sphere_published(const Case& c) {
-  return std::make_unique<SpherePublished>(c.particles.radius, c.flow.viscosity);
-}
 
 }  // namespace froth

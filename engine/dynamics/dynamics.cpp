@@ -136,6 +136,8 @@ class DynamicsImpl final : public Dynamics::Impl {
     });
     if (lubrication_) pair_reach_.push_back({.per_contact_distance = 1.0, .beyond_contact = c.model.h_cut});
     range_squared_ = interaction_range() * interaction_range();
+    // Mixed radii: the list keeps each pair within its own reach (plus the skin), not the largest's.
+    if (!monodisperse_) neighbours_.set_pair_range([this](int i, int j) { return pair_reach(radii_[i] + radii_[j]); });
   }
 
   void set_external_forces(std::vector<Vec3> forces) override { external_ = std::move(forces); }
@@ -461,11 +463,15 @@ class DynamicsImpl final : public Dynamics::Impl {
   // largest of the laws' affine reaches at this pair's contact distance (nor the overlap rule, which
   // needs only pairs below contact).
   bool beyond_pair_reach(const PairIndex& p, double distance_squared) const {
-    const double contact = contact_distance(p);
+    const double reach = pair_reach(contact_distance(p));
+    return distance_squared > reach * reach;
+  }
+
+  // The largest of the laws' affine reaches at a pair's contact distance, and the contact itself.
+  double pair_reach(double contact) const {
     double reach = contact;
     for (const DirectLawReach& k : pair_reach_) reach = std::max(reach, k.at(contact));
-    reach *= 1 + reach_margin;  // a cull: each law still applies its own cutoff
-    return distance_squared > reach * reach;
+    return reach * (1 + reach_margin);  // a cull: each law still applies its own cutoff
   }
 
   // All laws' forces on the pair, summed along n before the one load update per pair (the LJ range

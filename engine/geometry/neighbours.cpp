@@ -52,7 +52,8 @@ void NeighbourList::build_all_pairs(const Positions& x, const LeesEdwardsBox& bo
   const int n = static_cast<int>(x.size());
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j)
-      if (box.minimum_image(x[j] - x[i]).squaredNorm() < reach2) pairs_.push_back({i, j});
+      if (const double d2 = box.minimum_image(x[j] - x[i]).squaredNorm(); d2 < reach2 && within_pair_range(i, j, d2))
+        pairs_.push_back({i, j});
 }
 
 void NeighbourList::build_cells(const Positions& x, const LeesEdwardsBox& box) {
@@ -116,7 +117,8 @@ void NeighbourList::build_cells(const Positions& x, const LeesEdwardsBox& box) {
             for (int b = start[c]; b < start[c + 1]; ++b) {
               const int j = members[b];
               if (j <= i) continue;
-              if (box.minimum_image(x[j] - x[i]).squaredNorm() < reach2) found[cy].push_back({i, j});
+              const double d2 = box.minimum_image(x[j] - x[i]).squaredNorm();
+              if (d2 < reach2 && within_pair_range(i, j, d2)) found[cy].push_back({i, j});
             }
         }
       }

@@ -65,3 +65,31 @@ TEST(NeighbourList, RefusesBoxesSmallerThanTwiceTheReach) {
   NeighbourList list(2.0, 0.4);
   EXPECT_THROW(list.rebuild(random_positions(10, Vec3(3, 3, 3), 1), box), std::invalid_argument);
 }
+
+// Mixed radii: with a pair range each pair is listed only within its own range + skin, by the cell
+// search (large box) and the all-pairs search (small box) alike, in the same order as without it.
+TEST(NeighbourList, APairRangeKeepsEachPairWithinItsOwnReach) {
+  for (const Vec3& L : {Vec3(13.0, 11.0, 12.0), Vec3(5.0, 5.0, 5.0)}) {
+    const Positions x = random_positions(L.x() > 10 ? 900 : 80, L, 11);
+    std::vector<double> radii(x.size());
+    for (std::size_t i = 0; i < radii.size(); ++i) radii[i] = i % 3 == 0 ? 0.7 : 0.3;
+    LeesEdwardsBox box(L, 1.0);
+    box.set_strain(0.37);
+    const double range = 2 * 0.7 + 0.6, skin = 0.3;
+    NeighbourList full(range, skin), own(range, skin);
+    own.set_pair_range([&](int i, int j) { return radii[i] + radii[j] + 0.6; });
+    full.rebuild(x, box);
+    own.rebuild(x, box);
+    std::vector<PairIndex> expected;
+    for (const PairIndex& p : full.pairs()) {
+      const double reach = radii[p.i] + radii[p.j] + 0.6 + skin;
+      if (box.minimum_image(x[p.j] - x[p.i]).squaredNorm() < reach * reach) expected.push_back(p);
+    }
+    ASSERT_EQ(own.pairs().size(), expected.size()) << "box " << L.x();
+    for (std::size_t k = 0; k < expected.size(); ++k) {
+      EXPECT_EQ(own.pairs()[k].i, expected[k].i);
+      EXPECT_EQ(own.pairs()[k].j, expected[k].j);
+    }
+    EXPECT_LT(own.pairs().size(), full.pairs().size()) << "the small pairs' reach is shorter";
+  }
+}

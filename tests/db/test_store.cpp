@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -8,6 +9,7 @@
 #include <sqlite3.h>
 
 #include "db/store.hpp"
+#include "engine/interactions/direct_force.hpp"
 #include "tests/common/scratch_dir.hpp"
 
 namespace froth::db {
@@ -251,5 +253,25 @@ TEST(Database, ReadOnlyRefusesANewerSchemaNamingBothVersions) {
                                              std::to_string(current_schema_version()) + ")"),
               std::string::npos)
         << error.what();
+  }
+}
+
+// The results table keeps one eta_r column per direct force law of schema version 1 (docs/adding-a-
+// law.md: a new law's part lives in the stored result JSON unless a migration adds a column). Each
+// such column must name a registered law, so a renamed law cannot leave its column silently empty.
+TEST(Store, EveryPerLawColumnNamesARegisteredLaw) {
+  const Database database(fresh_db("law_columns"), OpenMode::read_write);
+  auto columns = database.prepare("SELECT name FROM pragma_table_info('results') WHERE name LIKE 'eta_r_%'");
+  std::vector<std::string> law_columns;
+  while (columns.step()) {
+    const std::string name = columns.text(0);
+    if (name != "eta_r_stderr" && name != "eta_r_solvent" && name != "eta_r_stresslet" && name != "eta_r_lubrication")
+      law_columns.push_back(name.substr(std::string("eta_r_").size()));
+  }
+  EXPECT_EQ(law_columns, (std::vector<std::string>{"lj", "elastic", "repulsion"}));
+  for (const std::string& law : law_columns) {
+    const auto& laws = froth::direct_law_schemas();
+    EXPECT_TRUE(std::any_of(laws.begin(), laws.end(), [&](const froth::DirectLawSchema& s) { return s.name == law; }))
+        << "eta_r_" << law << " names no registered law";
   }
 }

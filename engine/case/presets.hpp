@@ -20,8 +20,9 @@ double tidy_default(double value);
 Json preset_defaults(std::string_view preset, ParticleKind kind, double radius);
 
 // The parameter objects a direct force takes when a case switches it on (its object merges into
-// these, also where the preset leaves the force off): keys `lj` (without cutoff: 2.5 sigma of the
-// resolved sigma), `elastic`, `repulsion`.
+// these, also where the preset leaves the force off): one key per registered law (lj, elastic,
+// repulsion; each law's schema().switched_on, engine/interactions/<law>.hpp; lj without its cutoff,
+// 2.5 sigma of the resolved sigma).
 Json direct_force_templates(std::string_view preset, ParticleKind kind, double radius);
 
 // A scene's overlay on the preset defaults: the sections it changes plus `scene_params` with every

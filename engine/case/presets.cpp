@@ -8,6 +8,7 @@
 
 #include "engine/core/vec.hpp"
 #include "engine/interactions/direct_force.hpp"
+#include "engine/interactions/lubrication.hpp"
 
 namespace froth {
 namespace {
@@ -34,18 +35,6 @@ Json model_defaults(std::string_view preset, ParticleKind kind, double a) {
   for (const DirectLawSchema& law : direct_law_schemas())
     model[law.name] = law.on_by_default(context) ? templates[law.name] : Json(nullptr);
   return model;
-}
-
-// The xi > 1 where a decreasing function of xi crosses zero (bisection to machine precision).
-template <class F>
-double first_root_above_one(F f) {
-  double low = 1, high = 2;
-  while (f(high) > 0) high *= 2;
-  for (int i = 0; i < 200 && high - low > 1e-15 * high; ++i) {
-    const double mid = 0.5 * (low + high);
-    (f(mid) > 0 ? low : high) = mid;
-  }
-  return low;
 }
 
 }  // namespace
@@ -112,23 +101,13 @@ Json scene_defaults(std::string_view scene, ParticleKind kind, double a) {
 
 bool scene_runs_by_strain(std::string_view scene) { return scene == "shear"; }
 
+// Each lubrication model states its own limits (engine/interactions/lubrication_<kind>_<name>.hpp).
 double lubrication_xi_limit(ParticleKind kind, std::string_view model, std::string_view far_field) {
-  if (kind == ParticleKind::sphere) return 1.0;
-  const double exact_constant = 2 * (euler_gamma + std::log(2.0));
-  if (model == "published") return std::exp(exact_constant);
-  // R0_dilute / (2 pi mu a): the isolated drags the far field already applies.
-  const double far_field_share = far_field == "bubble" ? 2.0 : far_field == "rigid" ? 3.0 : 0.0;
-  return std::exp(exact_constant - far_field_share);
+  return lubrication_model_xi_limit(kind, model, far_field, /*squeeze_only=*/false);
 }
 
 double squeeze_xi_limit(ParticleKind kind, std::string_view model, std::string_view far_field) {
-  if (kind == ParticleKind::bubble) return lubrication_xi_limit(kind, model, far_field);
-  // a_sq / (6 pi mu a) of physics.md 4; `published` shares the `full` squeeze.
-  if (model == "lammps") return first_root_above_one([](double xi) { return 1 / (4 * xi) - (9.0 / 40) * std::log(xi); });
-  return first_root_above_one([](double xi) {
-    const double L = -std::log(xi);
-    return 1 / (4 * xi) + (9.0 / 40) * L + (3.0 / 112) * xi * L;
-  });
+  return lubrication_model_xi_limit(kind, model, far_field, /*squeeze_only=*/true);
 }
 
 }  // namespace froth

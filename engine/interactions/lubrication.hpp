@@ -34,6 +34,11 @@ using LubricationModels =
 // The JSON names of one kind's models, in registry order (resolve's accepted values).
 std::vector<std::string> lubrication_model_names(ParticleKind kind);
 
+// The named model's coefficient_xi_limit or (squeeze_only) squeeze_xi_limit; std::invalid_argument
+// for a name the registry does not hold.
+double lubrication_model_xi_limit(ParticleKind kind, std::string_view name, std::string_view far_field,
+                                  bool squeeze_only);
+
 // Erratum switches (physics.md 9): one term of a model in the other preset's form, applied to its
 // coefficients (lubrication_erratum_switches.cpp). Sphere `full` and `published` share the squeeze and
 // differ in exactly three places, each a factor on one coefficient or the lever.

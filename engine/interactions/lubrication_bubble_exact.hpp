@@ -32,6 +32,14 @@ class BubbleExact {
     return {.squeeze = squeeze_scale_ * (L + c0_), .slide = 0, .pump = 0, .twist = 0, .lever = 0.5 * pair.r};
   }
   std::optional<LubricationRefusal> mixed_radii_refusal() const { return std::nullopt; }
+  // exp(c0), c0 = 2 (gamma_E + ln 2) - R0_dilute / (2 pi mu a): the isolated drags the far field
+  // already applies (bubble 2, rigid 3, none 0). The squeeze is its only coefficient.
+  static double coefficient_xi_limit(std::string_view far_field) {
+    const double exact_constant = 2 * (euler_gamma + std::log(2.0));
+    const double far_field_share = far_field == "bubble" ? 2.0 : far_field == "rigid" ? 3.0 : 0.0;
+    return std::exp(exact_constant - far_field_share);
+  }
+  static double squeeze_xi_limit(std::string_view far_field) { return coefficient_xi_limit(far_field); }
 
  private:
   BubbleExact(double radius, double viscosity, double dilute_drag)

@@ -35,6 +35,9 @@ class BubblePublished {
             .lever = radius_};
   }
   std::optional<LubricationRefusal> mixed_radii_refusal() const { return std::nullopt; }
+  // exp(2 (gamma_E + ln 2)): nothing is subtracted for the far field.
+  static double coefficient_xi_limit(std::string_view /*far_field*/) { return std::exp(2 * (euler_gamma + std::log(2.0))); }
+  static double squeeze_xi_limit(std::string_view far_field) { return coefficient_xi_limit(far_field); }
 
  private:
   LubricationCoefficients unequal(const PairGeometry& pair) const {

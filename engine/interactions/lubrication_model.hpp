@@ -11,12 +11,18 @@
 //     explicit MyModel(const Case& c);                     // the factory
 //     LubricationCoefficients coefficients(const PairGeometry& pair) const;
 //     std::optional<LubricationRefusal> mixed_radii_refusal() const;
+//     // Largest xi = h/a at which every active coefficient (or the squeeze alone, for the two-body
+//     // scene) is positive at the reference radius: resolve refuses h_min, h_cut beyond it.
+//     static double coefficient_xi_limit(std::string_view far_field);
+//     static double squeeze_xi_limit(std::string_view far_field);
 //   };
 //
 // registered by one entry in lubrication.hpp's type list. No loops inside: the assembly visits pairs.
 #include <algorithm>
+#include <cmath>
 #include <optional>
 #include <string>
+#include <string_view>
 
 namespace froth {
 
@@ -48,6 +54,18 @@ struct LubricationRefusal {
   std::string path;    // the case key that chose the model, e.g. model.lubrication
   std::string reason;
 };
+
+// The xi > 1 where a decreasing function of xi crosses zero (bisection to machine precision).
+template <class F>
+double first_root_above_one(F f) {
+  double low = 1, high = 2;
+  while (f(high) > 0) high *= 2;
+  for (int i = 0; i < 200 && high - low > 1e-15 * high; ++i) {
+    const double mid = 0.5 * (low + high);
+    (f(mid) > 0 ? low : high) = mid;
+  }
+  return low;
+}
 
 // Both radii equal to the reference radius: the monodisperse formulas apply bit for bit.
 inline bool at_reference_radius(const PairGeometry& pair, double radius) {

@@ -1,6 +1,7 @@
 // The registry's run-time side (lubrication.hpp holds the type list): the model a case names, built
 // with its erratum switches, and the names resolve accepts.
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,21 @@ std::unique_ptr<LubricationModel> make_named(const Case& c, const std::string& n
   return model;
 }
 
+template <class... Models>
+double xi_limit_of(ParticleKind kind, std::string_view name, std::string_view far_field, bool squeeze_only,
+                   LubricationModelList<Models...>) {
+  double limit = 0;
+  bool found = false;
+  const auto try_model = [&]<class Model>(Model*) {
+    if (found || Model::kind != kind || Model::name != name) return;
+    limit = squeeze_only ? Model::squeeze_xi_limit(far_field) : Model::coefficient_xi_limit(far_field);
+    found = true;
+  };
+  (try_model(static_cast<Models*>(nullptr)), ...);
+  if (!found) throw std::invalid_argument("no lubrication model '" + std::string(name) + "' for this particle kind");
+  return limit;
+}
+
 std::string joined(const std::vector<std::string>& names) {
   std::string text;
   for (const std::string& name : names) text += (text.empty() ? "" : " | ") + name;
@@ -41,6 +57,11 @@ std::string joined(const std::vector<std::string>& names) {
 }  // namespace
 
 std::vector<std::string> lubrication_model_names(ParticleKind kind) { return names_of(kind, LubricationModels{}); }
+
+double lubrication_model_xi_limit(ParticleKind kind, std::string_view name, std::string_view far_field,
+                                  bool squeeze_only) {
+  return xi_limit_of(kind, name, far_field, squeeze_only, LubricationModels{});
+}
 
 std::unique_ptr<LubricationModel> make_lubrication_model(const Case& c) {
   const ParticleKind kind = c.particles.kind;

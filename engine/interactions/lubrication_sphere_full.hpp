@@ -33,6 +33,15 @@ class SphereFull {
             .lever = 0.5 * pair.r};
   }
   std::optional<LubricationRefusal> mixed_radii_refusal() const { return std::nullopt; }
+  // Every sphere coefficient carries L = ln(1/xi), which turns negative at xi = 1.
+  static double coefficient_xi_limit(std::string_view /*far_field*/) { return 1.0; }
+  // a_sq / (6 pi mu a) = 1/(4 xi) + (9/40) L + (3/112) xi L.
+  static double squeeze_xi_limit(std::string_view /*far_field*/) {
+    return first_root_above_one([](double xi) {
+      const double L = -std::log(xi);
+      return 1 / (4 * xi) + (9.0 / 40) * L + (3.0 / 112) * xi * L;
+    });
+  }
 
  private:
   LubricationCoefficients unequal(const PairGeometry& pair) const {

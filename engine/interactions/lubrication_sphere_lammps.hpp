@@ -34,6 +34,12 @@ class SphereLammps {
             .lever = k_.radius};
   }
   std::optional<LubricationRefusal> mixed_radii_refusal() const { return std::nullopt; }
+  // Every sphere coefficient carries L = ln(1/xi), which turns negative at xi = 1.
+  static double coefficient_xi_limit(std::string_view /*far_field*/) { return 1.0; }
+  // a_sq / (6 pi mu a) = 1/(4 xi) + (9/40) L.
+  static double squeeze_xi_limit(std::string_view /*far_field*/) {
+    return first_root_above_one([](double xi) { return 1 / (4 * xi) - (9.0 / 40) * std::log(xi); });
+  }
 
  private:
   LubricationCoefficients unequal(const PairGeometry& pair) const {

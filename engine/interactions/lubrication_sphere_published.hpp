@@ -8,6 +8,7 @@
 
 #include "engine/case/case.hpp"
 #include "engine/interactions/lubrication_model.hpp"
+#include "engine/interactions/lubrication_sphere_full.hpp"
 #include "engine/interactions/sphere_squeeze.hpp"
 
 namespace froth {
@@ -33,6 +34,10 @@ class SpherePublished {
             .twist = 0.0,
             .lever = k_.radius};
   }
+  // Every sphere coefficient carries L = ln(1/xi), which turns negative at xi = 1.
+  static double coefficient_xi_limit(std::string_view /*far_field*/) { return 1.0; }
+  // It shares the `full` squeeze.
+  static double squeeze_xi_limit(std::string_view far_field) { return SphereFull::squeeze_xi_limit(far_field); }
   std::optional<LubricationRefusal> mixed_radii_refusal() const {
     return LubricationRefusal{"model.lubrication",
                               "published (the paper's sphere model, slide coefficient pi mu a L (r/2)^2 applied at the "

@@ -7,6 +7,8 @@
 #include <stdexcept>
 
 #include "engine/core/vec.hpp"
+#include "engine/interactions/direct_force.hpp"
+#include "engine/interactions/lubrication.hpp"
 
 namespace froth {
 namespace {
@@ -24,31 +26,15 @@ Json model_defaults(std::string_view preset, ParticleKind kind, double a) {
       {"h_cut", tidy_default(0.5 * a)},
       {"gap_floor", bubble && published ? "overlap" : "always"},
   };
-  if (bubble) {
+  if (bubble)
     model["bubble_squeeze"] = published ? "published" : "exact";
-    model["lj"] = templates["lj"];
-    model["elastic"] = templates["elastic"];
-    model["repulsion"] = nullptr;
-  } else {
+  else
     model["lubrication"] = published ? "published" : "full";
-    model["lj"] = nullptr;
-    model["elastic"] = nullptr;
-    // The paper's spheres relied on the gap floor alone, which lets them interpenetrate.
-    model["repulsion"] = published ? Json(nullptr) : templates["repulsion"];
-  }
+  // Each law says where it is on (engine/interactions/<law>.hpp).
+  const DirectLawContext context{.preset = preset, .kind = kind, .radius = a, .scene = {}};
+  for (const DirectLawSchema& law : direct_law_schemas())
+    model[law.name] = law.on_by_default(context) ? templates[law.name] : Json(nullptr);
   return model;
-}
-
-// The xi > 1 where a decreasing function of xi crosses zero (bisection to machine precision).
-template <class F>
-double first_root_above_one(F f) {
-  double low = 1, high = 2;
-  while (f(high) > 0) high *= 2;
-  for (int i = 0; i < 200 && high - low > 1e-15 * high; ++i) {
-    const double mid = 0.5 * (low + high);
-    (f(mid) > 0 ? low : high) = mid;
-  }
-  return low;
 }
 
 }  // namespace
@@ -61,19 +47,11 @@ double tidy_default(double value) {
   return std::abs(decimal - value) <= 2 * std::numeric_limits<double>::epsilon() * std::abs(value) ? decimal : value;
 }
 
-Json direct_force_templates(std::string_view preset, ParticleKind /*kind*/, double a) {
-  const bool published = is_published(preset);
-  return {
-      // The paper's chosen pair (0.008, 0.9) at d = 1.
-      {"lj", {{"epsilon", 0.008}, {"sigma", tidy_default(1.8 * a)}}},
-      {"elastic",
-       {{"E", 100.0},
-        {"delta_max", tidy_default(0.05 * a)},
-        {"onset", published ? "overlap" : "film"},
-        {"sign", published ? "published" : "repulsive"}}},
-      // The LAMMPS cross-check's yukawa/colloid: A = 50, kappa = 100 and cut at 1.06 d, at d = 1.
-      {"repulsion", {{"strength", 50.0}, {"kappa", tidy_default(50.0 / a)}, {"range", tidy_default(0.12 * a)}}},
-  };
+Json direct_force_templates(std::string_view preset, ParticleKind kind, double a) {
+  const DirectLawContext context{.preset = preset, .kind = kind, .radius = a, .scene = {}};
+  Json templates = Json::object();
+  for (const DirectLawSchema& law : direct_law_schemas()) templates[law.name] = law.switched_on(context);
+  return templates;
 }
 
 Json preset_defaults(std::string_view preset, ParticleKind kind, double a) {
@@ -101,11 +79,11 @@ Json scene_defaults(std::string_view scene, ParticleKind kind, double a) {
   if (scene == "squeeze") {
     Json params = {{"force", 1.0}, {"initial_gap", a}, {"duration", nullptr}};
     if (kind == ParticleKind::sphere) params["end_gap"] = tidy_default(1e-3 * a);
+    Json squeeze_model = {{"far_field", "none"}, {"h_cut", nullptr}};
+    for (const DirectLawSchema& law : direct_law_schemas()) squeeze_model[law.name] = nullptr;
     return {
         // Pure two-body lubrication (physics.md 10): no far field, no direct force, no outer cutoff.
-        {"model",
-         {{"far_field", "none"}, {"h_cut", nullptr}, {"lj", nullptr}, {"elastic", nullptr},
-          {"repulsion", nullptr}}},
+        {"model", squeeze_model},
         {"flow", {{"shear_rate", 0.0}}},
         {"run", {{"max_overlap_distance", 0.0}}},
         {"scene_params", params},
@@ -123,23 +101,13 @@ Json scene_defaults(std::string_view scene, ParticleKind kind, double a) {
 
 bool scene_runs_by_strain(std::string_view scene) { return scene == "shear"; }
 
+// Each lubrication model states its own limits (engine/interactions/lubrication_<kind>_<name>.hpp).
 double lubrication_xi_limit(ParticleKind kind, std::string_view model, std::string_view far_field) {
-  if (kind == ParticleKind::sphere) return 1.0;
-  const double exact_constant = 2 * (euler_gamma + std::log(2.0));
-  if (model == "published") return std::exp(exact_constant);
-  // R0_dilute / (2 pi mu a): the isolated drags the far field already applies.
-  const double far_field_share = far_field == "bubble" ? 2.0 : far_field == "rigid" ? 3.0 : 0.0;
-  return std::exp(exact_constant - far_field_share);
+  return lubrication_model_xi_limit(kind, model, far_field, /*squeeze_only=*/false);
 }
 
 double squeeze_xi_limit(ParticleKind kind, std::string_view model, std::string_view far_field) {
-  if (kind == ParticleKind::bubble) return lubrication_xi_limit(kind, model, far_field);
-  // a_sq / (6 pi mu a) of physics.md 4; `published` shares the `full` squeeze.
-  if (model == "lammps") return first_root_above_one([](double xi) { return 1 / (4 * xi) - (9.0 / 40) * std::log(xi); });
-  return first_root_above_one([](double xi) {
-    const double L = -std::log(xi);
-    return 1 / (4 * xi) + (9.0 / 40) * L + (3.0 / 112) * xi * L;
-  });
+  return lubrication_model_xi_limit(kind, model, far_field, /*squeeze_only=*/true);
 }
 
 }  // namespace froth

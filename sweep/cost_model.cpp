@@ -50,16 +50,17 @@ constexpr double frame_seconds = 9e-05, frame_seconds_per_particle = 1.2e-06;  /
 constexpr double build_us_per_particle = 18.16, build_us_per_particle_phi = 107;  // configuration built
 constexpr double cached_us_per_particle = 7.733;                                   // read from the cache
 // Mixed sizes: a step costs 1 + o0 + o1 phi + (s0 + s1 phi) (rho^3 - 1) times one size's, rho the
-// expected largest radius over the reference radius (the largest pair sizes the neighbour search and
-// the culling). Fitted 2026-12-23 to bench/cost_model/polydisperse.py (N 1000, lognormal sd/mean
-// 0.05-0.3, phi 0.3 and 0.5, engine 04f6019): within 4 % of each measured ratio.
+// expected largest radius over the reference radius (the largest pair sizes the culling). Fitted
+// 2026-12-23 to bench/cost_model/polydisperse.py (N 1000, lognormal sd/mean 0.05-0.3, phi 0.3 and 0.5)
+// on the engine with per-pair neighbour ranges (a8855ae): within 3 % of each measured ratio. (Before
+// them, at 04f6019, bubbles cost 1.5-3.5x one size; now 1.3-1.8x.)
 struct SpreadCost {
   std::string_view kind;
   double o0, o1, s0, s1;
 };
 constexpr SpreadCost spread_costs[] = {
-    {"bubble", 0.1372, 0.8524, -0.004471, 0.4132},
-    {"sphere", 0.03868, 0.1513, 0.01698, 0.001687},
+    {"bubble", 0.3361, -0.1116, 0.03242, -0.02009},
+    {"sphere", 0.07935, -0.09024, -0.002542, 0.01361},
 };
 // ---- end of the fitted table ----
 

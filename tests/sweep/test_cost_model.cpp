@@ -60,10 +60,10 @@ TEST(CostModel, DenserSuspensionsCostMorePerStep) {
   }
 }
 
-// bench/cost_model/polydisperse.py measured, at N 1000 (the ratio to one size): bubbles phi 0.3
-// 1.48 / 1.56 / 2.22 / 3.48 at sd/mean 0.05 / 0.1 / 0.2 / 0.3, bubbles phi 0.5 1.66 / 1.98 / 2.85 up to
-// 0.2; spheres phi 0.5 1.08 / 1.16 / 1.28 / 1.41. The model follows the spread and stays within 20 %
-// of those (its largest radius is the median largest of N draws, the runs' was seed 1's).
+// bench/cost_model/polydisperse.py measured, at N 1000 (the ratio to one size, engine a8855ae): bubbles
+// phi 0.3 1.31 / 1.37 / 1.46 / 1.77 at sd/mean 0.05 / 0.1 / 0.2 / 0.3, bubbles phi 0.5 1.28 / 1.34 / 1.42
+// up to 0.2; spheres phi 0.5 1.04 / 1.04 / 1.11 at 0.05 / 0.1 / 0.3. The model follows the spread and
+// stays within 20 % of those (its largest radius is the median largest of N draws, the runs' was seed 1's).
 TEST(CostModel, ASizeSpreadCostsWhatTheBenchMeasured) {
   const auto spread = [](const std::string& kind, double phi, double sd_over_mean) {
     Json user_case = shear_case(kind, phi);
@@ -73,9 +73,9 @@ TEST(CostModel, ASizeSpreadCostsWhatTheBenchMeasured) {
   const struct {
     const char* kind;
     double phi, sd_over_mean, measured;
-  } points[] = {{"bubble", 0.3, 0.05, 1.48}, {"bubble", 0.3, 0.1, 1.56}, {"bubble", 0.3, 0.2, 2.22},
-                {"bubble", 0.3, 0.3, 3.48},  {"bubble", 0.5, 0.05, 1.66}, {"bubble", 0.5, 0.2, 2.85},
-                {"sphere", 0.5, 0.05, 1.08}, {"sphere", 0.5, 0.1, 1.16},  {"sphere", 0.5, 0.3, 1.41}};
+  } points[] = {{"bubble", 0.3, 0.05, 1.31}, {"bubble", 0.3, 0.1, 1.37}, {"bubble", 0.3, 0.2, 1.46},
+                {"bubble", 0.3, 0.3, 1.77},  {"bubble", 0.5, 0.05, 1.28}, {"bubble", 0.5, 0.2, 1.42},
+                {"sphere", 0.5, 0.05, 1.04}, {"sphere", 0.5, 0.1, 1.04},  {"sphere", 0.5, 0.3, 1.11}};
   for (const auto& point : points) {
     const double ratio = spread(point.kind, point.phi, point.sd_over_mean);
     EXPECT_NEAR(ratio / point.measured, 1.0, 0.2) << point.kind << " phi " << point.phi << " sd/mean " << point.sd_over_mean;

@@ -59,6 +59,22 @@ void ConjugateGradient<Dof>::prepare(const BlockSparseMatrix<Dof>& matrix) {
   all_invertible_ = std::all_of(invertible_.begin(), invertible_.end(), [](unsigned char ok) { return ok != 0; });
 }
 
+template <int Dof>
+std::optional<double> ConjugateGradient<Dof>::restart_from_true_residual(const BlockSparseMatrix<Dof>& matrix,
+                                                                        const Eigen::VectorXd& b,
+                                                                        const Eigen::VectorXd& x, double b_norm,
+                                                                        double tolerance, int max_iterations,
+                                                                        int restart, SolveReport& report) {
+  matrix.multiply(x, q_);
+  r_ = b - q_;
+  const double r_norm = std::sqrt(deterministic_dot(r_, r_));
+  report.relative_residual = r_norm / b_norm;
+  if (!std::isfinite(r_norm) || report.relative_residual <= tolerance || report.iterations >= max_iterations ||
+      restart == max_restarts)
+    return std::nullopt;
+  return r_norm;
+}
+
 // PCG with M = P D^-1 P^T (SSOR at omega 1: P = D + L, A = P + P^T - D) is CG on A^ = P^-1 A P^-T
 // with the inner preconditioner D, and A^ p = t + P^-1 (p - D t) with t = P^-T p: one backward and one
 // forward sweep. x follows from x += alpha t (x = P^-T x^), and the true residual r = b - A x from
@@ -73,15 +89,11 @@ void ConjugateGradient<Dof>::solve_eisenstat(const BlockSparseMatrix<Dof>& matri
   const int n = matrix.block_rows();
   const int chunks = (n + update_chunk - 1) / update_chunk;
   chunk_sums_.resize(2 * chunks);
-  constexpr int max_restarts = 4;
   for (int restart = 0;; ++restart) {
-    matrix.multiply(x, q_);
-    r_ = b - q_;
-    double r_norm = std::sqrt(deterministic_dot(r_, r_));
-    report.relative_residual = r_norm / b_norm;
-    if (!std::isfinite(r_norm) || report.relative_residual <= tolerance || report.iterations >= max_iterations ||
-        restart == max_restarts)
-      break;
+    const std::optional<double> start =
+        restart_from_true_residual(matrix, b, x, b_norm, tolerance, max_iterations, restart, report);
+    if (!start) break;
+    double r_norm = *start;
     // r^ = P^-1 r, and z = D r^ = r - L r^.
     block_kernels::lower_solve<Dof>(rows, inverses, 1.0, r_.data(), transformed_r_.data(), lower_w_.data());
     z_ = r_ - lower_w_;
@@ -211,15 +223,11 @@ SolveReport ConjugateGradient<Dof>::solve(const BlockSparseMatrix<Dof>& matrix, 
     report.converged = report.finite && report.relative_residual <= tolerance;
     return report;
   }
-  constexpr int max_restarts = 4;
   for (int restart = 0;; ++restart) {
-    matrix.multiply(x, q_);
-    r_ = b - q_;
-    double r_norm = std::sqrt(deterministic_dot(r_, r_));
-    report.relative_residual = r_norm / b_norm;
-    if (!std::isfinite(r_norm) || report.relative_residual <= tolerance || report.iterations >= max_iterations ||
-        restart == max_restarts)
-      break;
+    const std::optional<double> start =
+        restart_from_true_residual(matrix, b, x, b_norm, tolerance, max_iterations, restart, report);
+    if (!start) break;
+    double r_norm = *start;
     precondition(matrix, r_, z_);
     p_ = z_;
     double rz = deterministic_dot(r_, z_);

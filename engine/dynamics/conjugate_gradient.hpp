@@ -4,6 +4,7 @@
 // Dot products are summed over fixed chunks in a fixed order and the SSOR sweeps run in particle
 // order on one thread, so results do not depend on the thread count.
 #include <Eigen/Core>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -47,6 +48,12 @@ class ConjugateGradient {
   // product and the two sweeps of M^-1 read it three times).
   void solve_eisenstat(const BlockSparseMatrix<Dof>& matrix, const Eigen::VectorXd& b, Eigen::VectorXd& x,
                        double b_norm, double tolerance, int max_iterations, SolveReport& report);
+  // A (re)start of either iteration: r = b - A x and its relative norm into `report`; the norm |r|, or
+  // nothing when the solve stops here (converged, not finite, out of iterations or of restarts).
+  std::optional<double> restart_from_true_residual(const BlockSparseMatrix<Dof>& matrix, const Eigen::VectorXd& b,
+                                                   const Eigen::VectorXd& x, double b_norm, double tolerance,
+                                                   int max_iterations, int restart, SolveReport& report);
+  static constexpr int max_restarts = 4;
   void precondition(const BlockSparseMatrix<Dof>& matrix, const Eigen::VectorXd& r, Eigen::VectorXd& z);
   void ssor(const BlockSparseMatrix<Dof>& matrix, const Eigen::VectorXd& r, Eigen::VectorXd& z);
   // x += alpha p, r -= alpha q, z = M^-1 r; returns {r . r, r . z}.

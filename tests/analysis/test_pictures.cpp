@@ -87,6 +87,18 @@ CommandOutput script(const std::string& name, const std::string& arguments) {
   return run_command(python + analysis + name + " " + arguments);
 }
 
+// Sweeps CAMPAIGN (JSON text) for real into runs().root / SUBDIR (database t.db, one worker); returns
+// the folder, or an empty path when the sweep failed (reported).
+fs::path swept_campaign(const std::string& subdir, const std::string& campaign) {
+  const fs::path dir = runs().root / subdir;
+  fs::create_directories(dir);
+  std::ofstream(dir / "tiny.json") << campaign;
+  const CommandOutput swept = run_froth("sweep " + (dir / "tiny.json").string() + " --db " + (dir / "t.db").string() +
+                                        " --workers 1 --threads 1 --work-dir " + (dir / "work").string());
+  EXPECT_EQ(swept.code, 0) << swept.text;
+  return swept.code == 0 ? dir : fs::path();
+}
+
 TEST(Pictures, ThePythonTheScriptsNeedIsInstalled) {
   ASSERT_EQ(run_command(python + "-c 'import numpy, matplotlib, h5py'").code, 0)
       << "/usr/bin/python3 lacks numpy, matplotlib or h5py: run scripts/setup.sh";
@@ -164,18 +176,14 @@ TEST(Pictures, SeriesMarksTheSteadyWindowAndBlocks) {
 
 // A three-case fidelity campaign (reference, a larger dt, a looser tolerance) swept for real.
 TEST(Pictures, TradeoffDrawsAFidelityCampaign) {
-  const fs::path dir = runs().root / "tradeoff";
-  fs::create_directories(dir);
-  std::ofstream(dir / "tiny.json") << R"({"name": "tiny-fidelity",
+  const fs::path dir = swept_campaign("tradeoff", R"({"name": "tiny-fidelity",
     "base": {"scene": "shear", "particles": {"kind": "bubble", "count": 80, "phi": 0.3},
              "run": {"strain": 0.3, "dt": 0.002, "block_strain": 0.1, "steady_from": 0.05}},
     "sweeps": [{"particles.phi": [0.3]}, {"particles.phi": [0.3], "run.dt": [0.004]},
                {"particles.phi": [0.3], "solver.tolerance": [1e-4]}],
-    "replicas": 1, "reference": {"system": ["particles.kind", "particles.phi"], "sweeps": [0]}})";
+    "replicas": 1, "reference": {"system": ["particles.kind", "particles.phi"], "sweeps": [0]}})");
+  ASSERT_FALSE(dir.empty());
   const std::string db = (dir / "t.db").string();
-  const CommandOutput swept = run_froth("sweep " + (dir / "tiny.json").string() + " --db " + db +
-                                        " --workers 1 --threads 1 --work-dir " + (dir / "work").string());
-  ASSERT_EQ(swept.code, 0) << swept.text;
   const fs::path image = dir / "tradeoff.png";
   const CommandOutput drawn = script("tradeoff.py", "--db " + db + " --campaign tiny-fidelity --froth " +
                                                         std::string(FROTH_BINARY) + " --out " + image.string());
@@ -192,18 +200,14 @@ TEST(Pictures, TradeoffDrawsAFidelityCampaign) {
 // drift mark is froth table's own, matched to the point through the curve's group keys (a radius
 // distribution is an object there: "<absent>" as a leaf).
 TEST(Pictures, PolydispersityTablesAndFigureFromACampaign) {
-  const fs::path dir = runs().root / "poly";
-  fs::create_directories(dir);
-  std::ofstream(dir / "tiny.json") << R"({"name": "tiny-poly",
+  const fs::path dir = swept_campaign("poly", R"({"name": "tiny-poly",
     "base": {"scene": "shear", "particles": {"kind": "sphere", "count": 60, "phi": 0.3},
              "run": {"strain": 0.2, "dt": 0.002, "block_strain": 0.05, "steady_from": 0.0}},
     "sweeps": [{"particles.radius": [0.5, {"distribution": "lognormal", "mean": 0.5, "sd": 0.05}],
                 "flow.shear_rate": [1, 0.5]}],
-    "replicas": 1, "fit": {"x": "particles.phi", "form": "none"}})";
+    "replicas": 1, "fit": {"x": "particles.phi", "form": "none"}})");
+  ASSERT_FALSE(dir.empty());
   const std::string db = (dir / "t.db").string();
-  const CommandOutput swept = run_froth("sweep " + (dir / "tiny.json").string() + " --db " + db +
-                                        " --workers 1 --threads 1 --work-dir " + (dir / "work").string());
-  ASSERT_EQ(swept.code, 0) << swept.text;
   const fs::path image = dir / "poly.png";
   const std::string froth = " --froth " + std::string(FROTH_BINARY);
   const CommandOutput drawn = script("polydispersity.py", "--db " + db + " --campaign tiny-poly --table --out " +

@@ -4,9 +4,12 @@
 // Header only, like run_froth.hpp.
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <system_error>
+#include <thread>
 
 namespace froth::testing {
 
@@ -18,7 +21,17 @@ struct ScratchDir {
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
   }
-  ~ScratchDir() { std::filesystem::remove_all(dir); }
+  // Never throws (a destructor that throws aborts the whole suite): a process the test started may
+  // still be writing here as it ends (slurmd closing a task's output), so removal is retried a few
+  // times and a folder that stays is left in the temp folder.
+  ~ScratchDir() {
+    for (int attempt = 0; attempt < 5; ++attempt) {
+      std::error_code error;
+      std::filesystem::remove_all(dir, error);
+      if (!error) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+  }
   ScratchDir(const ScratchDir&) = delete;
   ScratchDir& operator=(const ScratchDir&) = delete;
 

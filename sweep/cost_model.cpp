@@ -136,9 +136,11 @@ double largest_radius_ratio(const Case& c) {
 double spread_factor(const Case& c) {
   const double rho = largest_radius_ratio(c);
   if (rho <= 1) return 1;
-  const SpreadCost& cost = c.is_bubble() ? spread_costs[0] : spread_costs[1];
+  const SpreadCost* cost = &spread_costs[0];
+  for (const SpreadCost& line : spread_costs)
+    if (line.kind == kind_name(c)) cost = &line;
   const double phi = volume_fraction(c);
-  return 1 + cost.o0 + cost.o1 * phi + (cost.s0 + cost.s1 * phi) * (rho * rho * rho - 1);
+  return 1 + cost->o0 + cost->o1 * phi + (cost->s0 + cost->s1 * phi) * (rho * rho * rho - 1);
 }
 
 // One euler step with `iterations` per solve, microseconds per particle.

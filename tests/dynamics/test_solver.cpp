@@ -106,19 +106,26 @@ TEST(DeterministicDot, DoesNotDependOnTheThreadCount) {
   for (int repeat = 0; repeat < 5; ++repeat) EXPECT_EQ(deterministic_dot(a, b), once);
 }
 
+// Two bubbles with no far field along n, squeeze resistance 7.5: rank-one diagonal blocks, and the
+// consistent load (equal and opposite along the line of centres).
+struct SingularPairSystem {
+  Vec3 n = Vec3(1, 2, 2) / 3.0;
+  BlockSparseMatrix<3> m;
+  Eigen::VectorXd b = Eigen::VectorXd(6);
+  SingularPairSystem() {
+    m.set_pattern(2, std::vector<PairIndex>{{0, 1}});
+    const Mat3 block = 7.5 * n * n.transpose();
+    m.diagonal(0) = block;
+    m.diagonal(1) = block;
+    m.set_pair_block(0, -block);
+    b << n, -n;
+  }
+};
+
 // Two bubbles with no far field resist only along their line of centres: the diagonal blocks are rank
 // one. The preconditioner must not turn that into garbage; a consistent load along the line solves.
 TEST(ConjugateGradient, SingularButConsistentPairSystemSolves) {
-  const std::vector<PairIndex> pairs = {{0, 1}};
-  BlockSparseMatrix<3> m;
-  m.set_pattern(2, pairs);
-  const Vec3 n = Vec3(1, 2, 2) / 3.0;
-  const Mat3 block = 7.5 * n * n.transpose();
-  m.diagonal(0) = block;
-  m.diagonal(1) = block;
-  m.set_pair_block(0, -block);
-  Eigen::VectorXd b(6);
-  b << n, -n;  // equal and opposite loads along the line of centres
+  auto [n, m, b] = SingularPairSystem();
   ConjugateGradient<3> cg;
   cg.prepare(m);
   Eigen::VectorXd x;
@@ -213,16 +220,7 @@ TEST(SsorPreconditioner, EisenstatFormAndExplicitFormAgree) {
 // A singular diagonal block (no far field) has no exact inverse: SSOR falls back to its explicit
 // form with the pseudo-inverse, which stays symmetric, and the consistent system still solves.
 TEST(SsorPreconditioner, SingularButConsistentPairSystemSolves) {
-  const std::vector<PairIndex> pairs = {{0, 1}};
-  BlockSparseMatrix<3> m;
-  m.set_pattern(2, pairs);
-  const Vec3 n = Vec3(1, 2, 2) / 3.0;
-  const Mat3 block = 7.5 * n * n.transpose();
-  m.diagonal(0) = block;
-  m.diagonal(1) = block;
-  m.set_pair_block(0, -block);
-  Eigen::VectorXd b(6);
-  b << n, -n;
+  auto [n, m, b] = SingularPairSystem();
   ConjugateGradient<3> cg;
   cg.set_preconditioner(Preconditioner::ssor);
   cg.prepare(m);

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -48,22 +49,28 @@ int run_until_checkpoint_then(const fs::path& case_file, const fs::path& out, co
   return shell("bash -c '" + script + "'");
 }
 
+// Runs CASE_FILE to the end into DIR/continuous, and into DIR/resumed killed (SIGKILL) at its first
+// checkpoint and run again from it; returns both results (the resumed one having resumed at step 100).
+std::pair<Json, Json> continuous_and_killed_then_resumed(const fs::path& case_file, const fs::path& dir) {
+  EXPECT_EQ(shell(froth() + " run " + case_file.string() + " --out " + (dir / "continuous").string() + " -q"), 0);
+  EXPECT_EQ(run_until_checkpoint_then(case_file, dir / "resumed", "KILL"), 128 + 9);
+  EXPECT_TRUE(fs::exists(dir / "resumed" / "checkpoint.h5"));
+  EXPECT_FALSE(fs::exists(dir / "resumed" / "result.json"));
+  EXPECT_EQ(shell(froth() + " run " + case_file.string() + " --out " + (dir / "resumed").string() + " -q"), 0);
+  const Json continuous = read_json(dir / "continuous" / "result.json");
+  const Json resumed = read_json(dir / "resumed" / "result.json");
+  EXPECT_EQ(resumed["resumed_from_step"], 100);
+  return {continuous, resumed};
+}
+
 }  // namespace
 
 TEST(Restart, KilledAndResumedRunEqualsTheContinuousRunBitForBit) {
   const fs::path dir = scratch("kill");
   const fs::path case_file = dir / "case.json";
   std::ofstream(case_file) << case_text;
-  ASSERT_EQ(shell(froth() + " run " + case_file.string() + " --out " + (dir / "continuous").string() + " -q"), 0);
-  const int killed = run_until_checkpoint_then(case_file, dir / "resumed", "KILL");
-  ASSERT_EQ(killed, 128 + 9);
-  ASSERT_TRUE(fs::exists(dir / "resumed" / "checkpoint.h5"));
-  ASSERT_FALSE(fs::exists(dir / "resumed" / "result.json"));
-  ASSERT_EQ(shell(froth() + " run " + case_file.string() + " --out " + (dir / "resumed").string() + " -q"), 0);
-
-  const Json a = read_json(dir / "continuous" / "result.json");
-  const Json b = read_json(dir / "resumed" / "result.json");
-  EXPECT_EQ(b["resumed_from_step"], 100);
+  const auto [a, b] = continuous_and_killed_then_resumed(case_file, dir);
+  ASSERT_FALSE(::testing::Test::HasFailure());
   EXPECT_EQ(a["eta_r"].get<double>(), b["eta_r"].get<double>());
   EXPECT_EQ(a["series"], b["series"]);
   EXPECT_EQ(a["overlaps"], b["overlaps"]);
@@ -90,12 +97,8 @@ TEST(Restart, PredictorHistoryResumesBitForBit) {
     "run": { "strain": 0.2, "integrator": "midpoint", "sample_every": 5, "block_strain": 0.05 },
     "solver": { "preconditioner": "ssor", "predictor": "latest" },
     "output": { "checkpoint_every": 100 } })";
-  ASSERT_EQ(shell(froth() + " run " + case_file.string() + " --out " + (dir / "continuous").string() + " -q"), 0);
-  ASSERT_EQ(run_until_checkpoint_then(case_file, dir / "resumed", "KILL"), 128 + 9);
-  ASSERT_EQ(shell(froth() + " run " + case_file.string() + " --out " + (dir / "resumed").string() + " -q"), 0);
-  const Json a = read_json(dir / "continuous" / "result.json");
-  const Json b = read_json(dir / "resumed" / "result.json");
-  EXPECT_EQ(b["resumed_from_step"], 100);
+  const auto [a, b] = continuous_and_killed_then_resumed(case_file, dir);
+  ASSERT_FALSE(::testing::Test::HasFailure());
   EXPECT_EQ(a["eta_r"].get<double>(), b["eta_r"].get<double>());
   EXPECT_EQ(a["series"], b["series"]);
   EXPECT_EQ(a["solver"], b["solver"]);

@@ -78,7 +78,11 @@ void product_scatter(const SymmetricRows& a, const double* x, double* y) {
   constexpr int size = Dof * Dof;
   for (int e = 0; e < Dof * a.rows; ++e) y[e] = 0.0;
   for (int i = 0; i < a.rows; ++i) {
-    double* sum = y + Dof * i;  // holds the transposed blocks of the rows before i
+    // Row i's sum, which holds the transposed blocks of the rows before i, stays in registers while
+    // the row's blocks scatter into rows j != i: through memory, each block's additions waited for
+    // the previous block's stores (a quarter of the bubble product).
+    double sum[Dof];
+    for (int e = 0; e < Dof; ++e) sum[e] = y[Dof * i + e];
     const double* x_i = x + Dof * i;
     add_block_product<Dof>(a.diagonal + size * i, x_i, sum);
     for (int k = a.upper_start[i]; k < a.upper_start[i + 1]; ++k) {
@@ -87,6 +91,7 @@ void product_scatter(const SymmetricRows& a, const double* x, double* y) {
       add_block_product<Dof>(block, x + Dof * j, sum);
       add_transposed_product<Dof>(block, x_i, y + Dof * j);
     }
+    for (int e = 0; e < Dof; ++e) y[Dof * i + e] = sum[e];
   }
 }
 

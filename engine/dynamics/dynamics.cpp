@@ -1,6 +1,7 @@
 #include "engine/dynamics/dynamics.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -92,6 +93,12 @@ constexpr double reach_margin = 1e-12;
 
 // What an evaluation records besides the forces; each level includes the one before.
 enum class Measure { nothing, statistics, stress };
+
+// A listed pair's minimum-image separation x_j - x_i and its squared length.
+struct PairSeparation {
+  Vec3 r;
+  double distance_squared;
+};
 
 // A pair inside the lubrication cutoff. Kept compact (what each integrator derives from it lives in
 // its own array) so the pair pass streams through little memory.
@@ -374,21 +381,10 @@ class DynamicsImpl final : public Dynamics::Impl {
     if (measure == Measure::stress) start_stress(box);
     closest_squared_ = INFINITY;
     closest_ratio_squared_ = INFINITY;
-    for (const PairIndex& p : neighbours_.pairs()) {
-      const Vec3 r = box.minimum_image(x[p.j] - x[p.i]);
-      const double distance_squared = r.squaredNorm();
-      if (distance_squared > range_squared_ || (!monodisperse_ && beyond_pair_reach(p, distance_squared))) {
-        // In the list's skin (or beyond this pair's own reach): only a candidate for the closest pair.
-        if (measure != Measure::nothing) record_closest(p, distance_squared);
-        continue;
-      }
-      const double distance = std::sqrt(distance_squared);
-      if (distance < 1e-9 * radius_) fail_coincident(p, box);
-      if (measure != Measure::nothing) record_statistics(p, distance_squared, distance);
-      apply_direct_forces(p, r, distance, load, measure);
-      if (lubrication_ && distance - contact_distance(p) <= case_.model.h_cut) {
-        lubricated_.push_back({p.i, p.j, r, distance});
-      }
+    switch (measure) {
+      case Measure::nothing: visit_pairs<Measure::nothing>(x, box, load); break;
+      case Measure::statistics: visit_pairs<Measure::statistics>(x, box, load); break;
+      case Measure::stress: visit_pairs<Measure::stress>(x, box, load); break;
     }
     if (!external_.empty())
       for (std::size_t i = 0; i < x.size(); ++i) load.template segment<3>(Dof * i) += external_[i];
@@ -397,6 +393,92 @@ class DynamicsImpl final : public Dynamics::Impl {
       finish_statistics();
       check_overlap_rule(box);  // before the solve: the reason names the pair
     }
+  }
+
+  template <Measure M>
+  void visit_pairs(const Positions& x, const LeesEdwardsBox& box, Vector& load) {
+    if (monodisperse_)
+      pair_loop<true, M>(x, box, load);
+    else
+      pair_loop<false, M>(x, box, load);
+  }
+
+  // The pair loop, compiled for each (equal radii, measure): what stays fixed during a pass is decided
+  // before it, not per pair. It runs in chunks of the list, two passes each: the first finds every
+  // pair's minimum image and squared distance and lists those in range without a data-dependent
+  // branch, so the core overlaps successive pairs' dependency chains (the skin test mispredicted for
+  // about a fifth of the pairs and serialised them); the second applies the laws to the pairs in range.
+  // Every sum keeps its order, so the bits are those of one pass.
+  template <bool EqualRadii, Measure M>
+  void pair_loop(const Positions& x, const LeesEdwardsBox& box, Vector& load) {
+    const std::vector<PairIndex>& pairs = neighbours_.pairs();
+    int current = -1;  // the first particle of the pairs being visited
+    Vec3 force_on_current = Vec3::Zero();
+    for (std::size_t begin = 0; begin < pairs.size(); begin += pair_chunk) {
+      const std::size_t end = std::min(pairs.size(), begin + pair_chunk);
+      const int in_range = find_separations<EqualRadii>(pairs, begin, end, x, box);
+      if constexpr (M != Measure::nothing)
+        for (std::size_t k = begin; k < end; ++k) record_closest<EqualRadii>(pairs[k], separations_[k - begin].distance_squared);
+      int lubricated_in_chunk = 0;
+      for (int c = 0; c < in_range; ++c) {
+        const PairIndex& p = pairs[begin + chunk_in_range_[c]];
+        if (p.i != current) {
+          // The list is sorted by i: no pair touches i's load between its first pair and its last, so
+          // its direct force is summed in a register, in the order the sum in memory had.
+          if (current >= 0) load.template segment<3>(Dof * current) = force_on_current;
+          current = p.i;
+          force_on_current = load.template segment<3>(Dof * current);
+        }
+        apply_pair<EqualRadii, M>(p, separations_[chunk_in_range_[c]], box, force_on_current, load,
+                                  lubricated_in_chunk);
+      }
+      lubricated_.insert(lubricated_.end(), chunk_lubricated_.begin(), chunk_lubricated_.begin() + lubricated_in_chunk);
+    }
+    if (current >= 0) load.template segment<3>(Dof * current) = force_on_current;
+  }
+
+  // Pass one over pairs [begin, end): separations_ and, in list order, the offsets of the pairs in
+  // range (chunk_in_range_); returns their count.
+  template <bool EqualRadii>
+  int find_separations(const std::vector<PairIndex>& pairs, std::size_t begin, std::size_t end, const Positions& x,
+                       const LeesEdwardsBox& box) {
+    int in_range = 0;
+    for (std::size_t k = begin; k < end; ++k) {
+      const PairIndex& p = pairs[k];
+      const Vec3 r = box.minimum_image(x[p.j] - x[p.i]);
+      const double distance_squared = r.squaredNorm();
+      separations_[k - begin] = {r, distance_squared};
+      chunk_in_range_[in_range] = static_cast<int>(k - begin);
+      // Beyond range (or this pair's own reach): in the list's skin, only a candidate for the closest pair.
+      const bool beyond = distance_squared > range_squared_ || (!EqualRadii && beyond_pair_reach(p, distance_squared));
+      in_range += beyond ? 0 : 1;
+    }
+    return in_range;
+  }
+
+  // Pass two for one pair in range: the statistics, the direct forces (the first particle's into
+  // force_on_first), and the chunk's lubricated pairs (chunk_lubricated_, counted without a branch:
+  // the cutoff test is as unpredictable as the skin's).
+  template <bool EqualRadii, Measure M>
+  void apply_pair(const PairIndex& p, const PairSeparation& s, const LeesEdwardsBox& box, Vec3& force_on_first,
+                  Vector& load, int& lubricated_in_chunk) {
+    const double distance = std::sqrt(s.distance_squared);
+    if (distance < 1e-9 * radius_) fail_coincident(p, box);
+    const double contact = EqualRadii ? 2 * radius_ : contact_distance(p);
+    if constexpr (M != Measure::nothing) record_overlap(distance, contact);
+    if (!direct_.empty()) {
+      const Vec3 n = s.r / distance;
+      const double magnitude = direct_magnitude<EqualRadii, M>(p, s.r, n, distance);
+      if (magnitude != 0) {
+        const Vec3 force_on_1 = -magnitude * n;
+        force_on_first += force_on_1;
+        load.template segment<3>(Dof * p.j) -= force_on_1;
+        if constexpr (M == Measure::stress) add_particle_virial(p.i, p.j, s.r * force_on_1.transpose());
+      }
+    }
+    if (!lubrication_) return;
+    chunk_lubricated_[lubricated_in_chunk] = {p.i, p.j, s.r, distance};
+    lubricated_in_chunk += distance - contact <= case_.model.h_cut ? 1 : 0;
   }
 
   void start_stress(const LeesEdwardsBox& box) {
@@ -465,8 +547,9 @@ class DynamicsImpl final : public Dynamics::Impl {
 
   // The pair closest by centre distance and, with mixed radii, the one closest to contact by
   // r / (a_i + a_j) (squared, without a square root for the skin's pairs).
+  template <bool EqualRadii>
   void record_closest(const PairIndex& p, double distance_squared) {
-    if (!monodisperse_) {
+    if constexpr (!EqualRadii) {
       const double contact = contact_distance(p);
       const double ratio_squared = distance_squared / (contact * contact);
       if (ratio_squared < closest_ratio_squared_) {
@@ -491,11 +574,10 @@ class DynamicsImpl final : public Dynamics::Impl {
     statistics_.contact_closest_j = statistics_.closest_j;
   }
 
-  void record_statistics(const PairIndex& p, double distance_squared, double distance) {
-    record_closest(p, distance_squared);
-    if (distance < contact_distance(p)) {
+  void record_overlap(double distance, double contact) {
+    if (distance < contact) {
       ++statistics_.overlapping_pairs;
-      statistics_.deepest_overlap = std::max(statistics_.deepest_overlap, contact_distance(p) - distance);
+      statistics_.deepest_overlap = std::max(statistics_.deepest_overlap, contact - distance);
     }
   }
 
@@ -517,23 +599,19 @@ class DynamicsImpl final : public Dynamics::Impl {
   // All laws' forces on the pair, summed along n before the one load update per pair (the LJ range
   // gives bubbles about 27 pairs per particle). One visit of the case's law set per pair: every
   // compiled-in law's formula is inlined (direct_force.hpp), in registry order.
-  void apply_direct_forces(const PairIndex& p, const Vec3& r, double distance, Vector& load, Measure measure) {
-    if (direct_.empty()) return;
-    const Vec3 n = r / distance;
+  template <bool EqualRadii, Measure M>
+  double direct_magnitude(const PairIndex& p, const Vec3& r, const Vec3& n, double distance) {
     double magnitude_sum = 0;
-    const double a_1 = radii_[p.i], a_2 = radii_[p.j];
+    const double a_1 = EqualRadii ? radius_ : radii_[p.i], a_2 = EqualRadii ? radius_ : radii_[p.j];
     direct_.for_each([&](const auto& law, std::size_t k) {
-      if (distance >= (monodisperse_ ? direct_cutoff_[k] : direct_reach_[k].at(a_1 + a_2) * (1 + reach_margin))) return;
+      if (distance >= (EqualRadii ? direct_cutoff_[k] : direct_reach_[k].at(a_1 + a_2) * (1 + reach_margin))) return;
       const double magnitude = law.normal_force(distance, a_1, a_2);
       magnitude_sum += magnitude;
-      if (measure == Measure::stress) direct_virial_[k] += r * (-magnitude * n).transpose();
-      if (measure != Measure::nothing && law.at_cap(distance, a_1, a_2)) ++statistics_.pairs_at_cap;
+      if constexpr (M == Measure::stress) direct_virial_[k] += r * (-magnitude * n).transpose();
+      if constexpr (M != Measure::nothing)
+        if (law.at_cap(distance, a_1, a_2)) ++statistics_.pairs_at_cap;
     });
-    if (magnitude_sum == 0) return;
-    const Vec3 force_on_1 = -magnitude_sum * n;
-    load.template segment<3>(Dof * p.i) += force_on_1;
-    load.template segment<3>(Dof * p.j) -= force_on_1;
-    if (measure == Measure::stress) add_particle_virial(p.i, p.j, r * force_on_1.transpose());
+    return magnitude_sum;
   }
 
   // Half of a pair's virial r (x) f_12 to each of its particles (per-particle stress, physics.md 7).
@@ -746,6 +824,11 @@ class DynamicsImpl final : public Dynamics::Impl {
   Positions displacement_since_build_;
   std::vector<Vec3> external_;
   std::vector<LubricatedPair> lubricated_;
+  // The pair loop's chunk: its pairs' separations and the offsets of those in range (pair_loop).
+  static constexpr std::size_t pair_chunk = 256;
+  std::array<PairSeparation, pair_chunk> separations_;
+  std::array<int, pair_chunk> chunk_in_range_;
+  std::array<LubricatedPair, pair_chunk> chunk_lubricated_;
   std::vector<SolveReport> step_solves_;
   // Scratch reused every step (fresh allocations of these sizes are page-faulted in each time).
   Positions velocity_, half_positions_, half_wrapped_;

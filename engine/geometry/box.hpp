@@ -30,12 +30,21 @@ class LeesEdwardsBox {
   // neighbour pair per evaluation and was 4-7 % of a step as an out-of-line call.
   Vec3 minimum_image(Vec3 dx) const {
     if (!periodic_) return dx;
-    const double ny = std::nearbyint(dx.y() * inverse_lengths_.y());
+    const double ny = nearest_integer(dx.y() * inverse_lengths_.y());
     dx.x() -= ny * offset_;
     dx.y() -= ny * lengths_.y();
-    dx.x() -= std::nearbyint(dx.x() * inverse_lengths_.x()) * lengths_.x();
-    dx.z() -= std::nearbyint(dx.z() * inverse_lengths_.z()) * lengths_.z();
+    dx.x() -= nearest_integer(dx.x() * inverse_lengths_.x()) * lengths_.x();
+    dx.z() -= nearest_integer(dx.z() * inverse_lengths_.z()) * lengths_.z();
     return dx;
+  }
+
+  // std::nearbyint in the default rounding mode, without the library call (the portable build has no
+  // SSE4.1 roundsd, so nearbyint is a call through the PLT, three per pair): adding and subtracting
+  // 1.5 * 2^52 leaves only the integer part of any |v| < 2^51, rounded to nearest with ties to even,
+  // and copysign keeps nearbyint's signed zero. A pair image never needs |v| near 2^51.
+  static double nearest_integer(double v) {
+    constexpr double shifter = 6755399441055744.0;  // 1.5 * 2^52
+    return std::copysign((v + shifter) - shifter, v);
   }
   // Brings x back into [0, L) in every direction, counting boundary crossings in `image`. A crossing
   // of y also shifts x by the current offset, which is added to `lees_edwards_shift`, so the unwrapped

@@ -44,11 +44,9 @@ void NeighbourList::rebuild(const Positions& x, const LeesEdwardsBox& box) {
   }
   const bool cells_pay = box.periodic() && (box.lengths() / reach).minCoeff() >= 4;
   if (cells_pay)
-    build_cells(x, box);
+    build_cells(x, box);  // sorted by (i, j) as it goes
   else
-    build_all_pairs(x, box);
-  std::sort(pairs_.begin(), pairs_.end(),
-            [](const PairIndex& p, const PairIndex& q) { return p.i != q.i ? p.i < q.i : p.j < q.j; });
+    build_all_pairs(x, box);  // in (i, j) order by construction
   strain_at_build_ = box.strain();
   built_ = true;
   ++rebuilds_;
@@ -89,9 +87,10 @@ void NeighbourList::build_cells(const Positions& x, const LeesEdwardsBox& box) {
   const double reach2 = reach * reach;
   const double offset_cells = box.lees_edwards_offset() / cell_size.x();
   std::vector<std::vector<PairIndex>> found(cells[1]);
+  std::vector<int> row_of(n), row_start(n), partner_count(n);
 #pragma omp parallel for schedule(dynamic)
   for (int cy = 0; cy < cells[1]; ++cy) {
-    std::vector<int> neighbour_cells;
+    std::vector<int> neighbour_cells, partners;
     for (int cz = 0; cz < cells[2]; ++cz)
       for (int cx = 0; cx < cells[0]; ++cx) {
         neighbour_cells.clear();
@@ -120,17 +119,39 @@ void NeighbourList::build_cells(const Positions& x, const LeesEdwardsBox& box) {
         const int here = flat(cx, cy, cz);
         for (int a = start[here]; a < start[here + 1]; ++a) {
           const int i = members[a];
+          partners.clear();
           for (int c : neighbour_cells)
-            for (int b = start[c]; b < start[c + 1]; ++b) {
-              const int j = members[b];
-              if (j <= i) continue;
-              const double d2 = box.minimum_image(x[j] - x[i]).squaredNorm();
-              if (d2 < reach2 && within_pair_range(i, j, d2)) found[cy].push_back({i, j});
-            }
+            for (int b = start[c]; b < start[c + 1]; ++b) partners.push_back(members[b]);
+          // Every candidate is measured and kept without a branch on the outcome (about one in six is
+          // kept, at random: the test mispredicted), then the kept ones sorted: i's row in j order.
+          std::size_t kept = 0;
+          for (const int j : partners) {
+            const double d2 = box.minimum_image(x[j] - x[i]).squaredNorm();
+            partners[kept] = j;
+            kept += (j > i) & (d2 < reach2) ? 1 : 0;
+          }
+          partners.resize(kept);
+          if (pair_range_)
+            std::erase_if(partners, [&](int j) { return !within_pair_range(i, j, box.minimum_image(x[j] - x[i]).squaredNorm()); });
+          std::sort(partners.begin(), partners.end());
+          row_of[i] = cy;
+          row_start[i] = static_cast<int>(found[cy].size());
+          partner_count[i] = static_cast<int>(partners.size());
+          for (const int j : partners) found[cy].push_back({i, j});
         }
       }
   }
-  for (auto& row : found) pairs_.insert(pairs_.end(), row.begin(), row.end());
+  // Each particle's pairs are one run of its row: placed in i order, the list is sorted by (i, j)
+  // without sorting it whole.
+  std::size_t total = 0;
+  for (int i = 0; i < n; ++i) total += partner_count[i];
+  pairs_.resize(total);
+  std::size_t next = 0;
+  for (int i = 0; i < n; ++i) {
+    const auto run = found[row_of[i]].begin() + row_start[i];
+    std::copy(run, run + partner_count[i], pairs_.begin() + next);
+    next += partner_count[i];
+  }
 }
 
 }  // namespace froth

@@ -248,6 +248,24 @@ TEST(UnequalBubbleSqueeze, ConstantMatchesTheBisphericalClosedForm) {
   EXPECT_NEAR(bubble_squeeze_constant(1, 1e7), 2 * euler_gamma + std::log(2.0), 1e-5);  // a bubble at a wall
 }
 
+// The constant is remembered per pair of radii (a table per thread): what it returns must be the
+// closed form itself, bit for bit, whether the pair is new, remembered or was evicted by others.
+TEST(UnequalBubbleSqueeze, RememberedConstantIsTheClosedFormThroughEvictions) {
+  const auto closed_form = [](double a_1, double a_2) {
+    const double u_1 = digamma(a_2 / (a_1 + a_2)) + euler_gamma;
+    const double u_2 = digamma(a_1 / (a_1 + a_2)) + euler_gamma;
+    return 2.0 * euler_gamma + std::log(2.0) - 2.0 * u_1 * u_2 / (u_1 + u_2);
+  };
+  std::vector<std::pair<double, double>> radii;
+  for (int k = 0; k < 60000; ++k)  // more pairs than the table has slots
+    radii.emplace_back(0.3 + 1e-5 * (k % 7919), 0.9 - 7e-6 * (k % 9001));
+  for (int pass = 0; pass < 2; ++pass)
+    for (const auto& [a_1, a_2] : radii) {
+      ASSERT_EQ(bubble_squeeze_constant(a_1, a_2), closed_form(a_1, a_2)) << a_1 << " " << a_2 << " pass " << pass;
+      ASSERT_EQ(bubble_squeeze_constant(a_1, a_2), closed_form(a_1, a_2)) << "remembered";
+    }
+}
+
 TEST(UnequalBubbleExact, IsTheUnequalSqueezeLessTheIsolatedDragsInSeries) {
   for (const std::string far_field : {"bubble", "rigid", "none"}) {
     const auto model = make_lubrication_model(bubble_case("exact", far_field, a_ref, mu));

@@ -37,11 +37,16 @@ constexpr IterationLine iteration_lines[] = {
     {"sphere", "full", 4.589, 14.5},
     {"sphere", "published", 3.882, 18.44},
 };
+// The step costs and the size exponent were refitted 2026-12-23 (seventh session) after the branch-free
+// pair pass (f0f0248: bubbles 20 % cheaper per step) to the 84 one-thread euler cases of figure10-quick
+// and errata-ladder run on that engine (/work/runs/cost-check.db; with their measured iterations
+// est/measured 0.90-1.07); the iteration lines above are the 484-case fit (the iterations did not
+// change: results are bit for bit those of before).
 constexpr StepCost step_costs[] = {
-    {"bubble", 0.01884, 2.316, 0.03583, 0.04683},
-    {"sphere", 0.2445, 0.714, 0.01712, 0.1837},
+    {"bubble", 0.07577, 1.296, 0.01583, 0.03365},
+    {"sphere", 0.2455, 0.6484, 0.009989, 0.1209},
 };
-constexpr double size_exponent = 0.09;       // x (N / 1000)^this: caches (bench/README.md: 1.02-1.16 overall)
+constexpr double size_exponent = 0.05;       // x (N / 1000)^this: caches (speed.py N 1000 -> 8000: 0.01-0.06)
 constexpr double tolerance_kappa = 0.5556;   // iterations x (1 + this per decade below 1e-4): 9 -> 19 at 1e-6
 constexpr double midpoint_factor = 2;        // two evaluations and solves per step (bench: 1.65-2.26 x euler)
 constexpr double inertial_factor = 0.26;     // x euler at 1e-4 (bench/README.md, same-run ratio)

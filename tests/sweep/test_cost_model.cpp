@@ -138,12 +138,14 @@ TEST(CostModel, IterationsFollowTheMeasuredLinesOfTheCampaigns) {
 }
 
 TEST(CostModel, AFigureTenCaseCostsWhatTheStudyMeasured) {
-  // figure10.db, 2026-12-16: exact bubbles N 1000, 5000 steps took 1.0-1.1 us per particle-step at
-  // phi 0.3 (5.0-5.6 s) and 1.7-2.0 at phi 0.5 (8.5-9.8 s); full spheres 1.0-1.3 and 1.9-2.3.
-  EXPECT_NEAR(cost_of(shear_case("bubble", 0.3)).cpu_seconds, 5.3, 0.8);
-  EXPECT_NEAR(cost_of(shear_case("bubble", 0.5)).cpu_seconds, 9.1, 1.4);
-  EXPECT_NEAR(cost_of(shear_case("sphere", 0.3)).cpu_seconds, 5.9, 0.9);
-  EXPECT_NEAR(cost_of(shear_case("sphere", 0.5)).cpu_seconds, 10.4, 1.6);
+  // The errata ladder's corrected rungs (the Figure 10 study's fidelity: N 1000, 5000 euler steps,
+  // tolerance 1e-4), run 2026-12-23 on f0f0248 (/work/runs/cost-check.db), CPU of the stepping loop
+  // at gdot 1 and 0.05: exact bubbles 3.00 and 3.08 s at phi 0.3, 4.93 and 5.24 s at phi 0.5; full
+  // spheres 4.19 and 4.14 s, 7.43 and 7.03 s. (On 2026-12-16's engine: 5.0-5.6, 8.5-9.8, 5.9, 10.4 s.)
+  EXPECT_NEAR(cost_of(shear_case("bubble", 0.3)).cpu_seconds, 3.04, 0.45);
+  EXPECT_NEAR(cost_of(shear_case("bubble", 0.5)).cpu_seconds, 5.09, 0.75);
+  EXPECT_NEAR(cost_of(shear_case("sphere", 0.3)).cpu_seconds, 4.17, 0.6);
+  EXPECT_NEAR(cost_of(shear_case("sphere", 0.5)).cpu_seconds, 7.23, 1.1);
 }
 
 TEST(CostModel, TrajectoryFramesAndConfigurationBuildsAreCounted) {

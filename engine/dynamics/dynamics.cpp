@@ -418,7 +418,8 @@ class DynamicsImpl final : public Dynamics::Impl {
       const std::size_t end = std::min(pairs.size(), begin + pair_chunk);
       const int in_range = find_separations<EqualRadii>(pairs, begin, end, x, box);
       if constexpr (M != Measure::nothing)
-        for (std::size_t k = begin; k < end; ++k) record_closest<EqualRadii>(pairs[k], separations_[k - begin].distance_squared);
+        for (std::size_t k = begin; k < end; ++k)
+          record_closest<EqualRadii>(pairs[k], separations_[k - begin].distance_squared);
       int lubricated_in_chunk = 0;
       for (int c = 0; c < in_range; ++c) {
         const PairIndex& p = pairs[begin + chunk_in_range_[c]];

@@ -40,6 +40,8 @@ class NeighbourList {
  private:
   void build_all_pairs(const Positions& x, const LeesEdwardsBox& box);
   void build_cells(const Positions& x, const LeesEdwardsBox& box);
+  void partners_of(int i, const std::vector<int>& cells, const std::vector<int>& start, const std::vector<int>& members,
+                   const Positions& x, const LeesEdwardsBox& box, std::vector<int>& partners) const;
   // Whether a pair at squared distance d2 (already within range + skin) belongs in the list.
   bool within_pair_range(int i, int j, double d2) const {
     if (!pair_range_) return true;

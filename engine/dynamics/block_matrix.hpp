@@ -4,6 +4,7 @@
 // row j: half the bytes of storing both, which the product streams on every CG iteration. Products
 // are deterministic and do not depend on the thread count (block_kernels.hpp).
 #include <Eigen/Core>
+#include <initializer_list>
 #include <vector>
 
 #include "engine/core/parallel.hpp"
@@ -25,7 +26,7 @@ class BlockSparseMatrix {
   void set_pattern(int block_rows, const PairRange& pairs) {
     rows_ = block_rows;
     diagonal_.assign(rows_, Block::Zero());
-    upper_.resize(pairs.size());
+    resize_for_overwrite(upper_, pairs.size());
     upper_start_.assign(rows_ + 1, 0);
     lower_start_.assign(rows_ + 1, 0);
     for (const auto& p : pairs) {
@@ -36,10 +37,8 @@ class BlockSparseMatrix {
       upper_start_[r + 1] += upper_start_[r];
       lower_start_[r + 1] += lower_start_[r];
     }
-    upper_column_.resize(pairs.size());
-    lower_block_.resize(pairs.size());
-    lower_column_.resize(pairs.size());
-    lower_slot_.resize(pairs.size());
+    for (std::vector<int>* index : {&upper_column_, &lower_block_, &lower_column_, &lower_slot_})
+      resize_for_overwrite(*index, pairs.size());
     fill_.assign(lower_start_.begin(), lower_start_.end() - 1);
     int k = 0;
     // Sorted pairs give each row's lower blocks in increasing i.
@@ -52,7 +51,7 @@ class BlockSparseMatrix {
       ++k;
     }
     mirrored_ = runs_parallel(rows_);
-    if (mirrored_) lower_.resize(pairs.size());
+    if (mirrored_) resize_for_overwrite(lower_, pairs.size());
   }
 
   // Pair k's (i, j) block (as ordered in set_pattern); (j, i) is its transpose.
@@ -105,6 +104,20 @@ class BlockSparseMatrix {
   }
 
  private:
+  // v.resize(n) for arrays that set_pattern and set_pair_block rewrite in full. Growing past the
+  // capacity frees the old array before allocating the new one, with 1/8 headroom: std::vector's
+  // resize would copy the old contents across (both arrays resident at once, the run's peak memory)
+  // and double the capacity. The pair count creeps up as a shear run starts, so a few such growths
+  // happen early; pages of the headroom are not touched until used.
+  template <class T>
+  static void resize_for_overwrite(std::vector<T>& v, std::size_t n) {
+    if (n > v.capacity()) {
+      std::vector<T>().swap(v);
+      v.reserve(n + n / 8);
+    }
+    v.resize(n);
+  }
+
   int rows_ = 0;
   std::vector<Block> diagonal_;
   std::vector<Block> upper_;

@@ -289,7 +289,7 @@ class ShearRun {
     Json series = Json::array();
     for (const auto& sample : samples_) series.push_back({sample.strain, finite_or_null(sample.eta_r)});
     result_["series"] = series;
-    result_.update(final_structure());
+    result_.update(final_structure());  // last: it frees the dynamics
     if (trajectory_ && trajectory_->set_aside_path())
       result_["warnings"].push_back("an unreadable trajectory was set aside as " + *trajectory_->set_aside_path());
     if (result_["status"] == "ok" && !std::isfinite(estimate.eta_r)) {
@@ -308,9 +308,15 @@ class ShearRun {
 
   // physics.md 8 on the final configuration: dispersion (Eq. 6.1) and order (q6, crystallinity), with
   // neighbour ranges scaled by each pair's radii (1.5 d at equal radii).
-  Json final_structure() const {
+  // The dynamics is released first: its solver's arrays and the structure's neighbour lists together
+  // were the run's peak memory (bench/README.md "Where the memory goes").
+  Json final_structure() {
+    const Positions positions = dynamics_->positions();
+    const LeesEdwardsBox box = dynamics_->box();
+    const std::vector<double> radii = dynamics_->radii();
+    dynamics_.reset();
     try {
-      const StructureSummary s = summarize_structure(dynamics_->positions(), dynamics_->box(), dynamics_->radii());
+      const StructureSummary s = summarize_structure(positions, box, radii);
       return {{"g_eta_mean", finite_or_null(s.mean_correlation)},
               {"q6_mean", finite_or_null(s.mean_q6)},
               {"crystalline_fraction", finite_or_null(s.crystalline_fraction)}};

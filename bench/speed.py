@@ -19,7 +19,9 @@ independent). On a shared machine the 2-thread run competes with whatever else r
 --baseline OLD_FROTH also runs an older froth's euler and inertial in every pass, right after the
 new ones, and prints new / old per pass: a before-and-after ratio measured in one run. --tolerance
 sets froth's CG tolerance (LAMMPS lubricateU keeps its own); --solver '{"preconditioner": ...}' adds
-keys to the new froth's `solver` section (not the baseline's).
+keys to the new froth's `solver` section (not the baseline's), in the comparison and in the scaling
+part (e.g. --solver '{"block_precision": "float"}'; give each variant its own --work: finished runs
+of an identical case are reused whichever binary made them).
 
 Usage: /usr/bin/python3 bench/speed.py [--froth build-bench/froth] [--counts 1000 8000] [--repeats 3]
                                        [--baseline OLD_FROTH] [--tolerance 1e-4] [--solver JSON]
@@ -133,17 +135,19 @@ def print_target_ratios(rows, counts, repeats, targets):
                                                             statistics.median(values)))
 
 
-def scaling(froth, counts, work, steps):
+def scaling(froth, counts, work, steps, solver):
     rows = []
     for count in counts:
         config, _ = shared_configuration(froth, work, count)
         case = b.froth_case(config, DT, steps * DT, "euler", 2)
+        case["solver"].update(solver)
         r = b.run_froth(froth, case, os.path.join(work, "scaling_N%d" % count), measure_memory=True)
         solver = r.get("solver", {})
         rows.append({"N": count, "steps": r["steps"], "seconds_per_step": b.cost_seconds(r) / r["steps"],
                      "wall_seconds_per_step": r["wall_seconds"] / r["steps"],
                      "max_rss_kb": r["max_rss_kb"], "solver": solver})
-    print("\nfroth scaling: euler, phi %g, dt %g, %d steps, one thread, CPU seconds" % (PHI, DT, steps))
+    print("\nfroth scaling: euler, phi %g, dt %g, %d steps, one thread, CPU seconds%s" %
+          (PHI, DT, steps, ", solver %s" % json.dumps(solver) if solver else ""))
     header = "%7s %12s %14s %12s %14s %10s" % ("N", "s/step", "us/step/part", "max RSS MB", "kB/particle",
                                               "exponent")
     print(header)
@@ -229,7 +233,7 @@ def main():
                                        args.explicit_steps, args.froth_min_steps, args.repeats, settings)
     if not args.skip_scaling:
         counts = args.scaling + ([64000] if args.big and 64000 not in args.scaling else [])
-        report["scaling"] = scaling(froth, counts, args.work, args.scaling_steps)
+        report["scaling"] = scaling(froth, counts, args.work, args.scaling_steps, settings["solver"])
     if not args.skip_threads:
         report["threads"] = thread_speedup(froth, args.threads_counts, args.work, args.froth_steps)
     with open(os.path.join(args.work, "speed.json"), "w") as f:

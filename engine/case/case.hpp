@@ -97,6 +97,12 @@ struct RunSpec {
   double max_overlap_distance = 0.5; // centre distance below which the case fails (<= 0: never)
 };
 
+// solver.block_precision float is accepted for tolerances from this up (float pair blocks leave a
+// residual floor of about 3e-8 against the double matrix, bench/README.md), and refused below with
+// block_precision_refusal's reason.
+inline constexpr double single_precision_minimum_tolerance = 1e-6;
+std::string block_precision_refusal(double tolerance);
+
 struct SolverSpec {
   double tolerance = 1e-6;
   int max_iterations = 1000;
@@ -104,6 +110,8 @@ struct SolverSpec {
   // existing case_id (docs/case-reference.md).
   std::string preconditioner = "block_jacobi";  // block_jacobi | ssor
   std::string predictor = "previous";           // the warm start: previous | latest | linear
+  // The pair blocks' storage: double | float (half their bytes; needs tolerance >= 1e-6).
+  std::string block_precision = "double";
 };
 
 struct OutputSpec {

@@ -3,6 +3,7 @@
 
 #include "engine/case/case.hpp"
 #include "engine/case/particle_sizes.hpp"
+#include "engine/case/schema_reader.hpp"
 #include "engine/interactions/direct_force.hpp"
 
 namespace froth {
@@ -81,7 +82,8 @@ Case case_from_resolved(const Json& resolved_case) {
   const Json& solver = j.at("solver");
   c.solver = {solver.at("tolerance"), solver.at("max_iterations"),
               solver.value("preconditioner", SolverSpec{}.preconditioner),
-              solver.value("predictor", SolverSpec{}.predictor)};
+              solver.value("predictor", SolverSpec{}.predictor),
+              solver.value("block_precision", SolverSpec{}.block_precision)};
   c.output = {j.at("output").at("trajectory_every"), j.at("output").at("checkpoint_every")};
   c.scene_params = j.value("scene_params", Json::object());
   c.resolved = resolved_case;
@@ -90,5 +92,11 @@ Case case_from_resolved(const Json& resolved_case) {
 }
 
 Case load_case(const Json& user_case) { return case_from_resolved(resolve_case(user_case)); }
+
+std::string block_precision_refusal(double tolerance) {
+  return "\"float\" needs solver.tolerance in [1e-06, 1): float pair blocks leave a residual floor of about 3e-8 "
+         "against the double matrix, and the solver keeps a margin of 1e-7 below the tolerance (got solver.tolerance " +
+         schema::format_number(tolerance) + "); use block_precision \"double\" for tighter tolerances";
+}
 
 }  // namespace froth

@@ -524,8 +524,10 @@ Json resolve_run(const Section& r, const Context& c) {
   return out;
 }
 
-// preconditioner and predictor enter the resolved case only away from their defaults: cases that
-// do not choose them keep the case_id they had before the keys existed.
+// preconditioner, predictor and block_precision enter the resolved case only away from their
+// defaults: cases that do not choose them keep the case_id they had before the keys existed.
+// Float pair blocks leave a residual floor of about 3e-8 (bench/README.md): the solver reaches
+// tolerances down to 1e-6 with a margin (engine/dynamics/block_matrix.hpp), not below.
 Json resolve_solver(const Section& s, const Context& c) {
   const Json& d = c.defaults["solver"];
   Json out = {{"tolerance", schema::open_interval(s.value_or("tolerance", d["tolerance"]), s.path("tolerance"), 0, 1)},
@@ -538,6 +540,13 @@ Json resolve_solver(const Section& s, const Context& c) {
   if (s.has("predictor")) {
     const std::string kind = schema::choice(s.user("predictor"), s.path("predictor"), {"previous", "latest", "linear"});
     if (kind != defaults.predictor) out["predictor"] = kind;
+  }
+  if (s.has("block_precision")) {
+    const std::string kind = schema::choice(s.user("block_precision"), s.path("block_precision"), {"double", "float"});
+    const double tolerance = out["tolerance"];
+    if (kind == "float" && tolerance < single_precision_minimum_tolerance)
+      throw CaseError(s.path("block_precision"), block_precision_refusal(tolerance));
+    if (kind != defaults.block_precision) out["block_precision"] = kind;
   }
   return out;
 }
@@ -639,7 +648,7 @@ Json resolve_case(const Json& user_case) {
                                          "density", "max_overlap_distance"}),
                                 c);
   check_step_count(resolved, top);
-  resolved["solver"] = resolve_solver(Section(section_value(top, "solver"), "solver", {"tolerance", "max_iterations", "preconditioner", "predictor"}), c);
+  resolved["solver"] = resolve_solver(Section(section_value(top, "solver"), "solver", {"tolerance", "max_iterations", "preconditioner", "predictor", "block_precision"}), c);
   resolved["output"] = resolve_output(
       Section(section_value(top, "output"), "output", {"trajectory_every", "checkpoint_every"}), c);
   resolved["scene_params"] = resolve_scene_params(section_value(top, "scene_params"), c);

@@ -10,6 +10,9 @@ namespace froth::block_kernels {
 // the blocks (i, j), j > i, in increasing j. Every product, serial or parallel, sums in that order.
 // Row-parallel products read better from copies of those blocks stored in row order (contiguous per
 // row) than from the upper blocks of other rows; both give the same bits.
+// The off-diagonal blocks are stored in double (upper, lower) or, with solver.block_precision float,
+// in single precision (upper_single, lower_single; upper and lower are then null): the kernels widen
+// each entry to double exactly and compute in double, so both builds still agree bit for bit.
 struct SymmetricRows {
   int rows = 0;
   const double* diagonal = nullptr;    // rows blocks
@@ -20,6 +23,8 @@ struct SymmetricRows {
   const int* lower_block = nullptr;    // for row j: the upper block (c, j), c < j
   const int* lower_column = nullptr;   // its c
   const double* lower = nullptr;       // optional: copies of those blocks in row j's order
+  const float* upper_single = nullptr;  // single precision: upper's blocks
+  const float* lower_single = nullptr;  // single precision, optional: lower's copies
 };
 
 // y = A x on rows [begin, end), each row gathering its own sum (row ranges may run in parallel).

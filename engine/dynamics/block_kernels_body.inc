@@ -3,8 +3,11 @@
 // namespace, so no inline function of another header is emitted twice with different instructions.
 // Operation order is written out and must not depend on the instruction set (see block_kernels.hpp).
 
-template <int Dof>
-inline void add_block_product(const double* __restrict block, const double* __restrict x, double* __restrict sum) {
+// Blocks come as double or, with single-precision storage, as float: a float entry is widened to
+// double exactly (the usual arithmetic conversions), so every product below is computed in double, in
+// the same order, whichever the storage.
+template <int Dof, class Real>
+inline void add_block_product(const Real* __restrict block, const double* __restrict x, double* __restrict sum) {
   double t[Dof];
   for (int r = 0; r < Dof; ++r) t[r] = block[r] * x[0];
   for (int c = 1; c < Dof; ++c)
@@ -14,8 +17,18 @@ inline void add_block_product(const double* __restrict block, const double* __re
 
 // sum += block^T x: entry c is column c dotted with x, summed pairwise:
 // ((b0 x0 + b1 x1) + (b2 x2 + b3 x3)) + (b4 x4 + b5 x5) for Dof 6, (b0 x0 + b1 x1) + b2 x2 for Dof 3.
-template <int Dof>
-inline void add_transposed_product(const double* __restrict block, const double* __restrict x,
+#if defined(__AVX2__)
+// Four or two consecutive entries of a block as doubles (float entries widened exactly).
+inline __m256d load4(const double* p) { return _mm256_loadu_pd(p); }
+inline __m256d load4(const float* p) { return _mm256_cvtps_pd(_mm_loadu_ps(p)); }
+inline __m128d load2(const double* p) { return _mm_loadu_pd(p); }
+inline __m128d load2(const float* p) {
+  return _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p))));
+}
+#endif
+
+template <int Dof, class Real>
+inline void add_transposed_product(const Real* __restrict block, const double* __restrict x,
                                    double* __restrict sum) {
 #if defined(__AVX2__)
   if constexpr (Dof == 6) {
@@ -25,8 +38,8 @@ inline void add_transposed_product(const double* __restrict block, const double*
     __m256d head[4];
     __m128d tail[4];
     for (int c = 0; c < 4; ++c) {
-      head[c] = _mm256_mul_pd(_mm256_loadu_pd(block + 6 * c), x_head);
-      tail[c] = _mm_mul_pd(_mm_loadu_pd(block + 6 * c + 4), x_tail);
+      head[c] = _mm256_mul_pd(load4(block + 6 * c), x_head);
+      tail[c] = _mm_mul_pd(load2(block + 6 * c + 4), x_tail);
     }
     const __m256d h01 = _mm256_hadd_pd(head[0], head[1]);  // (p0+p1, q0+q1, p2+p3, q2+q3)
     const __m256d h23 = _mm256_hadd_pd(head[2], head[3]);
@@ -36,7 +49,7 @@ inline void add_transposed_product(const double* __restrict block, const double*
     const __m256d tails = _mm256_set_m128d(_mm_hadd_pd(tail[2], tail[3]), _mm_hadd_pd(tail[0], tail[1]));
     _mm256_storeu_pd(sum, _mm256_add_pd(_mm256_loadu_pd(sum), _mm256_add_pd(heads, tails)));
     for (int c = 4; c < 6; ++c) {
-      const double* column = block + 6 * c;
+      const Real* column = block + 6 * c;
       const double t = ((column[0] * x[0] + column[1] * x[1]) + (column[2] * x[2] + column[3] * x[3])) +
                        (column[4] * x[4] + column[5] * x[5]);
       sum[c] = sum[c] + t;
@@ -45,7 +58,7 @@ inline void add_transposed_product(const double* __restrict block, const double*
   }
 #endif
   for (int c = 0; c < Dof; ++c) {
-    const double* column = block + c * Dof;
+    const Real* column = block + c * Dof;
     double t;
     if constexpr (Dof == 6)
       t = ((column[0] * x[0] + column[1] * x[1]) + (column[2] * x[2] + column[3] * x[3])) +
@@ -56,25 +69,35 @@ inline void add_transposed_product(const double* __restrict block, const double*
   }
 }
 
-template <int Dof>
-void product_rows(const SymmetricRows& a, const double* x, double* y, int begin, int end) {
+// `upper` and `lower`: the layout's blocks in their stored precision (SymmetricRows).
+template <int Dof, class Real>
+void product_rows_of(const SymmetricRows& a, const Real* upper, const Real* lower, const double* x, double* y,
+                     int begin, int end) {
   constexpr int size = Dof * Dof;
   for (int i = begin; i < end; ++i) {
     double sum[Dof] = {};
     for (int k = a.lower_start[i]; k < a.lower_start[i + 1]; ++k) {
       const double* x_c = x + Dof * a.lower_column[k];
-      const double* block = a.lower != nullptr ? a.lower + size * k : a.upper + size * a.lower_block[k];
+      const Real* block = lower != nullptr ? lower + size * k : upper + size * a.lower_block[k];
       add_transposed_product<Dof>(block, x_c, sum);
     }
     add_block_product<Dof>(a.diagonal + size * i, x + Dof * i, sum);
     for (int k = a.upper_start[i]; k < a.upper_start[i + 1]; ++k)
-      add_block_product<Dof>(a.upper + size * k, x + Dof * a.upper_column[k], sum);
+      add_block_product<Dof>(upper + size * k, x + Dof * a.upper_column[k], sum);
     for (int r = 0; r < Dof; ++r) y[Dof * i + r] = sum[r];
   }
 }
 
 template <int Dof>
-void product_scatter(const SymmetricRows& a, const double* x, double* y) {
+void product_rows(const SymmetricRows& a, const double* x, double* y, int begin, int end) {
+  if (a.upper_single != nullptr)
+    product_rows_of<Dof>(a, a.upper_single, a.lower_single, x, y, begin, end);
+  else
+    product_rows_of<Dof>(a, a.upper, a.lower, x, y, begin, end);
+}
+
+template <int Dof, class Real>
+void product_scatter_of(const SymmetricRows& a, const Real* upper, const double* x, double* y) {
   constexpr int size = Dof * Dof;
   for (int e = 0; e < Dof * a.rows; ++e) y[e] = 0.0;
   for (int i = 0; i < a.rows; ++i) {
@@ -82,12 +105,20 @@ void product_scatter(const SymmetricRows& a, const double* x, double* y) {
     const double* x_i = x + Dof * i;
     add_block_product<Dof>(a.diagonal + size * i, x_i, sum);
     for (int k = a.upper_start[i]; k < a.upper_start[i + 1]; ++k) {
-      const double* block = a.upper + size * k;
+      const Real* block = upper + size * k;
       const int j = a.upper_column[k];
       add_block_product<Dof>(block, x + Dof * j, sum);
       add_transposed_product<Dof>(block, x_i, y + Dof * j);
     }
   }
+}
+
+template <int Dof>
+void product_scatter(const SymmetricRows& a, const double* x, double* y) {
+  if (a.upper_single != nullptr)
+    product_scatter_of<Dof>(a, a.upper_single, x, y);
+  else
+    product_scatter_of<Dof>(a, a.upper, x, y);
 }
 
 template <int Dof>
@@ -107,9 +138,9 @@ void diagonal_product(const double* blocks, const double* x, double* y, int begi
 // Forward: y = P^-1 v, y_i = omega B_i (v_i - sum_c<i A_ci^T y_c) with B_i the diagonal block's
 // (pseudo-)inverse. Row i's lower sum is scattered from the rows before it (each stored block read
 // once, in storage order) into `pending`, which ends as L y.
-template <int Dof>
-void lower_solve(const SymmetricRows& a, const double* inverse_blocks, double omega, const double* v, double* y,
-                 double* pending) {
+template <int Dof, class Real>
+void lower_solve_of(const SymmetricRows& a, const Real* upper, const double* inverse_blocks, double omega,
+                    const double* v, double* y, double* pending) {
   constexpr int size = Dof * Dof;
   for (int e = 0; e < Dof * a.rows; ++e) pending[e] = 0.0;
   for (int i = 0; i < a.rows; ++i) {
@@ -119,23 +150,32 @@ void lower_solve(const SymmetricRows& a, const double* inverse_blocks, double om
     double* y_i = y + Dof * i;
     for (int e = 0; e < Dof; ++e) y_i[e] = omega * solved[e];
     for (int k = a.upper_start[i]; k < a.upper_start[i + 1]; ++k)
-      add_transposed_product<Dof>(a.upper + size * k, y_i, pending + Dof * a.upper_column[k]);
+      add_transposed_product<Dof>(upper + size * k, y_i, pending + Dof * a.upper_column[k]);
   }
+}
+
+template <int Dof>
+void lower_solve(const SymmetricRows& a, const double* inverse_blocks, double omega, const double* v, double* y,
+                 double* pending) {
+  if (a.upper_single != nullptr)
+    lower_solve_of<Dof>(a, a.upper_single, inverse_blocks, omega, v, y, pending);
+  else
+    lower_solve_of<Dof>(a, a.upper, inverse_blocks, omega, v, y, pending);
 }
 
 // Backward: z = P^-T v, z_i = omega B_i (v_i - sum_j>i A_ij z_j), rows from the last, each row
 // gathering its stored blocks in storage order. With `lower_product`, also L z (each block, once
 // loaded, scattered transposed once z_i is known: Eisenstat's CG needs it for the true residual).
-template <int Dof>
-void upper_solve(const SymmetricRows& a, const double* inverse_blocks, double omega, const double* v, double* z,
-                 double* lower_product) {
+template <int Dof, class Real>
+void upper_solve_of(const SymmetricRows& a, const Real* upper, const double* inverse_blocks, double omega,
+                    const double* v, double* z, double* lower_product) {
   constexpr int size = Dof * Dof;
   if (lower_product != nullptr)
     for (int e = 0; e < Dof * a.rows; ++e) lower_product[e] = 0.0;
   for (int i = a.rows - 1; i >= 0; --i) {
     double sum[Dof] = {};
     for (int k = a.upper_start[i]; k < a.upper_start[i + 1]; ++k)
-      add_block_product<Dof>(a.upper + size * k, z + Dof * a.upper_column[k], sum);
+      add_block_product<Dof>(upper + size * k, z + Dof * a.upper_column[k], sum);
     double rest[Dof], solved[Dof] = {};
     for (int e = 0; e < Dof; ++e) rest[e] = v[Dof * i + e] - sum[e];
     add_block_product<Dof>(inverse_blocks + size * i, rest, solved);
@@ -143,8 +183,17 @@ void upper_solve(const SymmetricRows& a, const double* inverse_blocks, double om
     for (int e = 0; e < Dof; ++e) z_i[e] = omega * solved[e];
     if (lower_product == nullptr) continue;
     for (int k = a.upper_start[i]; k < a.upper_start[i + 1]; ++k)
-      add_transposed_product<Dof>(a.upper + size * k, z_i, lower_product + Dof * a.upper_column[k]);
+      add_transposed_product<Dof>(upper + size * k, z_i, lower_product + Dof * a.upper_column[k]);
   }
+}
+
+template <int Dof>
+void upper_solve(const SymmetricRows& a, const double* inverse_blocks, double omega, const double* v, double* z,
+                 double* lower_product) {
+  if (a.upper_single != nullptr)
+    upper_solve_of<Dof>(a, a.upper_single, inverse_blocks, omega, v, z, lower_product);
+  else
+    upper_solve_of<Dof>(a, a.upper, inverse_blocks, omega, v, z, lower_product);
 }
 
 // a . b over one particle's unknowns, summed pairwise.
@@ -201,10 +250,10 @@ double step_rows(double alpha, const double* p, const double* q, double* x, doub
 //
 // Backward sweep, rows from the last: p = z + beta p (p = z when beta is 0), t = P^-T p; u = p - D t,
 // which is the row's gathered sum (L^T t)_i; lower_t = L t, scattered once t_i is known.
-template <int Dof>
-void eisenstat_backward(const SymmetricRows& a, const double* __restrict inverse_blocks, double beta,
-                        const double* __restrict z, double* __restrict p, double* __restrict t, double* __restrict u,
-                        double* __restrict lower_t) {
+template <int Dof, class Real>
+void eisenstat_backward_of(const SymmetricRows& a, const Real* upper, const double* __restrict inverse_blocks,
+                           double beta, const double* __restrict z, double* __restrict p, double* __restrict t,
+                           double* __restrict u, double* __restrict lower_t) {
   constexpr int size = Dof * Dof;
   for (int e = 0; e < Dof * a.rows; ++e) lower_t[e] = 0.0;
   if (beta == 0.0)
@@ -215,7 +264,7 @@ void eisenstat_backward(const SymmetricRows& a, const double* __restrict inverse
     const double* p_i = p + Dof * i;
     double sum[Dof] = {};
     for (int k = a.upper_start[i]; k < a.upper_start[i + 1]; ++k)
-      add_block_product<Dof>(a.upper + size * k, t + Dof * a.upper_column[k], sum);
+      add_block_product<Dof>(upper + size * k, t + Dof * a.upper_column[k], sum);
     double rest[Dof], solved[Dof] = {};
     for (int e = 0; e < Dof; ++e) rest[e] = p_i[e] - sum[e];
     add_block_product<Dof>(inverse_blocks + size * i, rest, solved);
@@ -225,16 +274,26 @@ void eisenstat_backward(const SymmetricRows& a, const double* __restrict inverse
       u[Dof * i + e] = sum[e];
     }
     for (int k = a.upper_start[i]; k < a.upper_start[i + 1]; ++k)
-      add_transposed_product<Dof>(a.upper + size * k, t_i, lower_t + Dof * a.upper_column[k]);
+      add_transposed_product<Dof>(upper + size * k, t_i, lower_t + Dof * a.upper_column[k]);
   }
+}
+
+template <int Dof>
+void eisenstat_backward(const SymmetricRows& a, const double* __restrict inverse_blocks, double beta,
+                        const double* __restrict z, double* __restrict p, double* __restrict t, double* __restrict u,
+                        double* __restrict lower_t) {
+  if (a.upper_single != nullptr)
+    eisenstat_backward_of<Dof>(a, a.upper_single, inverse_blocks, beta, z, p, t, u, lower_t);
+  else
+    eisenstat_backward_of<Dof>(a, a.upper, inverse_blocks, beta, z, p, t, u, lower_t);
 }
 
 // Forward sweep, rows in order: w = P^-1 u, q = t + w (the transformed operator applied to p),
 // lower_w = L w; returns p . q summed in row order.
-template <int Dof>
-double eisenstat_forward(const SymmetricRows& a, const double* __restrict inverse_blocks, const double* __restrict u,
-                         const double* __restrict t, const double* __restrict p, double* __restrict q,
-                         double* __restrict lower_w) {
+template <int Dof, class Real>
+double eisenstat_forward_of(const SymmetricRows& a, const Real* upper, const double* __restrict inverse_blocks,
+                            const double* __restrict u, const double* __restrict t, const double* __restrict p,
+                            double* __restrict q, double* __restrict lower_w) {
   constexpr int size = Dof * Dof;
   for (int e = 0; e < Dof * a.rows; ++e) lower_w[e] = 0.0;
   double pq = 0.0;
@@ -246,9 +305,17 @@ double eisenstat_forward(const SymmetricRows& a, const double* __restrict invers
     for (int e = 0; e < Dof; ++e) q_i[e] = t[Dof * i + e] + w[e];
     pq = pq + block_dot<Dof>(p + Dof * i, q_i);
     for (int k = a.upper_start[i]; k < a.upper_start[i + 1]; ++k)
-      add_transposed_product<Dof>(a.upper + size * k, w, lower_w + Dof * a.upper_column[k]);
+      add_transposed_product<Dof>(upper + size * k, w, lower_w + Dof * a.upper_column[k]);
   }
   return pq;
+}
+
+template <int Dof>
+double eisenstat_forward(const SymmetricRows& a, const double* __restrict inverse_blocks, const double* __restrict u,
+                         const double* __restrict t, const double* __restrict p, double* __restrict q,
+                         double* __restrict lower_w) {
+  return a.upper_single != nullptr ? eisenstat_forward_of<Dof>(a, a.upper_single, inverse_blocks, u, t, p, q, lower_w)
+                                  : eisenstat_forward_of<Dof>(a, a.upper, inverse_blocks, u, t, p, q, lower_w);
 }
 
 // The update on rows [begin, end): x += alpha t, r -= alpha (p + lower_t) (A t = p + L t), the

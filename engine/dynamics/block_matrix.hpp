@@ -2,7 +2,8 @@
 // Symmetric block-sparse matrix with Dof x Dof blocks, built from a pair list: the FLD resistance
 // matrix R_iso + R_lub. Each pair's block is stored once (as (i, j), i < j) and read transposed for
 // row j: half the bytes of storing both, which the product streams on every CG iteration. Products
-// are deterministic and do not depend on the thread count (block_kernels.hpp).
+// are deterministic and do not depend on the thread count (block_kernels.hpp). The pair blocks may be
+// stored in single precision (solver.block_precision float): half their bytes, computed in double.
 #include <Eigen/Core>
 #include <initializer_list>
 #include <vector>
@@ -12,11 +13,22 @@
 
 namespace froth {
 
+// How the off-diagonal (pair) blocks are stored; the diagonal blocks are always double.
+enum class BlockPrecision { double_precision, single_precision };
+
 template <int Dof>
 class BlockSparseMatrix {
  public:
   using Block = Eigen::Matrix<double, Dof, Dof>;
+  using SingleBlock = Eigen::Matrix<float, Dof, Dof>;
   using Vector = Eigen::VectorXd;
+
+  // Takes effect at the next set_pattern. Single precision rounds each pair block's entries to the
+  // nearest float (relative error <= 2^-24): the matrix is then A + E, and a solve's residual measured
+  // against the double A has a floor of about 3e-8 (bench/README.md "Single-precision pair blocks").
+  void set_block_precision(BlockPrecision precision) { precision_ = precision; }
+  BlockPrecision block_precision() const { return precision_; }
+  bool single_precision() const { return precision_ == BlockPrecision::single_precision; }
 
   // Sets the pattern: one diagonal block per particle and one block (i, j) per pair. `pairs` must be
   // sorted by (i, j) with i < j. Diagonal blocks start at zero; the pair blocks are left unset
@@ -26,7 +38,13 @@ class BlockSparseMatrix {
   void set_pattern(int block_rows, const PairRange& pairs) {
     rows_ = block_rows;
     diagonal_.assign(rows_, Block::Zero());
-    resize_for_overwrite(upper_, pairs.size());
+    if (single_precision()) {
+      std::vector<Block>().swap(upper_);
+      resize_for_overwrite(upper_single_, pairs.size());
+    } else {
+      std::vector<SingleBlock>().swap(upper_single_);
+      resize_for_overwrite(upper_, pairs.size());
+    }
     upper_start_.assign(rows_ + 1, 0);
     lower_start_.assign(rows_ + 1, 0);
     for (const auto& p : pairs) {
@@ -51,11 +69,19 @@ class BlockSparseMatrix {
       ++k;
     }
     mirrored_ = runs_parallel(rows_);
-    if (mirrored_) resize_for_overwrite(lower_, pairs.size());
+    std::vector<Block>().swap(lower_);
+    std::vector<SingleBlock>().swap(lower_single_);
+    if (mirrored_ && single_precision()) resize_for_overwrite(lower_single_, pairs.size());
+    if (mirrored_ && !single_precision()) resize_for_overwrite(lower_, pairs.size());
   }
 
   // Pair k's (i, j) block (as ordered in set_pattern); (j, i) is its transpose.
   void set_pair_block(std::size_t k, const Block& block) {
+    if (single_precision()) {
+      upper_single_[k] = block.template cast<float>();  // round to nearest
+      if (mirrored_) lower_single_[lower_slot_[k]] = upper_single_[k];
+      return;
+    }
     upper_[k] = block;
     if (mirrored_) lower_[lower_slot_[k]] = block;
   }
@@ -72,7 +98,10 @@ class BlockSparseMatrix {
   int block_rows() const { return rows_; }
   Block& diagonal(int i) { return diagonal_[i]; }
   const Block& diagonal(int i) const { return diagonal_[i]; }
-  const Block& upper(std::size_t k) const { return upper_[k]; }
+  // Pair k's block as stored (a single-precision one widened back to double, exactly).
+  Block upper(std::size_t k) const {
+    return single_precision() ? Block(upper_single_[k].template cast<double>()) : upper_[k];
+  }
 
   // y = A x
   void multiply(const Vector& x, Vector& y) const {
@@ -88,7 +117,7 @@ class BlockSparseMatrix {
     });
   }
 
-  std::size_t stored_blocks() const { return diagonal_.size() + upper_.size(); }
+  std::size_t stored_blocks() const { return diagonal_.size() + upper_.size() + upper_single_.size(); }
 
   // The raw layout the kernels read (valid until the next set_pattern).
   block_kernels::SymmetricRows layout() const {
@@ -100,7 +129,9 @@ class BlockSparseMatrix {
             lower_start_.data(),
             lower_block_.data(),
             lower_column_.data(),
-            mirrored_ && !lower_.empty() ? lower_.front().data() : nullptr};
+            mirrored_ && !lower_.empty() ? lower_.front().data() : nullptr,
+            upper_single_.empty() ? nullptr : upper_single_.front().data(),
+            mirrored_ && !lower_single_.empty() ? lower_single_.front().data() : nullptr};
   }
 
  private:
@@ -125,6 +156,8 @@ class BlockSparseMatrix {
   std::vector<int> lower_start_, lower_block_, lower_column_, lower_slot_;
   bool mirrored_ = false;     // lower_ holds copies of the upper blocks
   std::vector<Block> lower_;  // in row order of the (j, i) blocks, read transposed
+  BlockPrecision precision_ = BlockPrecision::double_precision;
+  std::vector<SingleBlock> upper_single_, lower_single_;  // single precision: instead of upper_, lower_
   std::vector<int> fill_;  // set_pattern's scratch, kept to avoid an allocation per step
 };
 

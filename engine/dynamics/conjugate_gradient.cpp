@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include <Eigen/Eigenvalues>
 
@@ -199,7 +200,11 @@ void ConjugateGradient<Dof>::update_direction(double beta) {
 
 template <int Dof>
 SolveReport ConjugateGradient<Dof>::solve(const BlockSparseMatrix<Dof>& matrix, const Eigen::VectorXd& b,
-                                          Eigen::VectorXd& x, double tolerance, int max_iterations) {
+                                          Eigen::VectorXd& x, double requested_tolerance, int max_iterations) {
+  if (matrix.single_precision() && !(requested_tolerance >= single_precision_minimum))
+    throw std::invalid_argument("single-precision pair blocks need a solver tolerance of at least 1e-06");
+  const double tolerance =
+      matrix.single_precision() ? requested_tolerance - single_precision_margin : requested_tolerance;
   SolveReport report;
   if (x.size() != b.size()) x = Eigen::VectorXd::Zero(b.size());
   const double b_norm = std::sqrt(deterministic_dot(b, b));

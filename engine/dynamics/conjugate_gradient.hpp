@@ -39,6 +39,12 @@ class ConjugateGradient {
   // Factorises the diagonal blocks for the preconditioner; call after each assembly.
   void prepare(const BlockSparseMatrix<Dof>& matrix);
   // Solves A x = b starting from x (the warm start). |A x - b| / |b| <= tolerance on return if converged.
+  // With single-precision pair blocks A is the stored matrix A + E: the solve then stops
+  // single_precision_margin below the tolerance, so that the residual against the double A, at most
+  // that plus |E x| / |b| (measured <= 3e-8), still meets it; std::invalid_argument for a tolerance
+  // below single_precision_minimum (solver.block_precision refuses those, engine/case/case.hpp).
+  static constexpr double single_precision_margin = 1e-7;
+  static constexpr double single_precision_minimum = 1e-6;
   SolveReport solve(const BlockSparseMatrix<Dof>& matrix, const Eigen::VectorXd& b, Eigen::VectorXd& x,
                     double tolerance, int max_iterations);
 

@@ -152,6 +152,13 @@ class DynamicsImpl final : public Dynamics::Impl {
       predictor_ = Predictor::linear;
     else if (spec.predictor != "previous")
       throw CaseError("solver.predictor", "unknown predictor '" + spec.predictor + "'");
+    if (spec.block_precision == "float") {
+      if (spec.tolerance < single_precision_minimum_tolerance)
+        throw CaseError("solver.block_precision", block_precision_refusal(spec.tolerance));
+      matrix_.set_block_precision(BlockPrecision::single_precision);
+    } else if (spec.block_precision != "double") {
+      throw CaseError("solver.block_precision", "unknown block precision '" + spec.block_precision + "'");
+    }
   }
 
   void set_external_forces(std::vector<Vec3> forces) override { external_ = std::move(forces); }

@@ -131,6 +131,7 @@ TEST(CaseId, AnyChangedValueChangesIt) {
       {"/solver/max_iterations", 999},
       {"/solver/preconditioner", "ssor"},
       {"/solver/predictor", "linear"},
+      {"/solver/block_precision", "float"},
       {"/output/trajectory_every", 10},
       {"/output/checkpoint_every", 10},
   };
@@ -142,23 +143,26 @@ TEST(CaseId, AnyChangedValueChangesIt) {
   }
 }
 
-// The solver's preconditioner and predictor keys are in the resolved case only away from their
+// The solver's preconditioner, predictor and block_precision keys are in the resolved case only away from their
 // defaults: naming a default changes neither the resolved case nor its id (every case_id recorded
 // before the keys existed stays valid).
 TEST(CaseId, SolverChoicesAtTheirDefaultsKeepTheId) {
   Json spelled = base_case();
-  spelled["solver"] = {{"preconditioner", "block_jacobi"}, {"predictor", "previous"}};
+  spelled["solver"] = {{"preconditioner", "block_jacobi"}, {"predictor", "previous"}, {"block_precision", "double"}};
   EXPECT_EQ(resolve_case(spelled), resolve_case(base_case()));
   EXPECT_EQ(id_of(spelled), id_of(base_case()));
   Json chosen = base_case();
-  chosen["solver"] = {{"preconditioner", "ssor"}, {"predictor", "latest"}};
+  chosen["solver"] = {{"preconditioner", "ssor"}, {"predictor", "latest"}, {"block_precision", "float"}};
   const Json resolved = resolve_case(chosen);
+  EXPECT_EQ(resolved["solver"]["block_precision"], "float");
   EXPECT_EQ(resolved["solver"]["preconditioner"], "ssor");
   EXPECT_EQ(resolved["solver"]["predictor"], "latest");
   EXPECT_EQ(resolve_case(resolved), resolved);
   const Case c = case_from_resolved(resolved);
   EXPECT_EQ(c.solver.preconditioner, "ssor");
   EXPECT_EQ(c.solver.predictor, "latest");
+  EXPECT_EQ(c.solver.block_precision, "float");
+  EXPECT_EQ(case_from_resolved(resolve_case(base_case())).solver.block_precision, "double");
   EXPECT_EQ(case_from_resolved(resolve_case(base_case())).solver.preconditioner, "block_jacobi");
 }
 

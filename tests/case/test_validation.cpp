@@ -213,6 +213,13 @@ TEST(CaseValidation, SolverOutputSeed) {
   expect_error(with(bubbles(), "/solver/max_iterations", 0), "solver.max_iterations", "must be an integer in [1, ");
   expect_error(with(bubbles(), "/solver/preconditioner", "ilu"), "solver.preconditioner", "must be one of");
   expect_error(with(bubbles(), "/solver/predictor", 2), "solver.predictor", "must be one of");
+  expect_error(with(bubbles(), "/solver/block_precision", "half"), "solver.block_precision", "must be one of");
+  // Float pair blocks are refused below their floor's tolerance (the default 1e-6 is accepted).
+  Json tight = with(bubbles(), "/solver/block_precision", "float");
+  EXPECT_NO_THROW(load_case(tight));
+  tight["solver"]["tolerance"] = 9e-7;
+  expect_error(tight, "solver.block_precision", "\"float\" needs solver.tolerance in [1e-06, 1)");
+  expect_error(tight, "solver.block_precision", "(got solver.tolerance 9e-07)");
   expect_error(with(bubbles(), "/output/trajectory_every", -1), "output.trajectory_every", "must be an integer in [0, ");
   expect_error(with(bubbles(), "/output/checkpoint_every", "often"), "output.checkpoint_every", "must be an integer");
   expect_error(with(bubbles(), "/seed", -3), "seed", "must be an integer in [0, ");

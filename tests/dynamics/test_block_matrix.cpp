@@ -25,7 +25,8 @@ struct RandomSystem {
   BlockSparseMatrix<Dof> matrix;
   Eigen::VectorXd x, reference;
 
-  RandomSystem(int n, unsigned seed) {
+  RandomSystem(int n, unsigned seed, BlockPrecision precision = BlockPrecision::double_precision) {
+    matrix.set_block_precision(precision);
     std::mt19937_64 rng(seed);
     std::uniform_int_distribution<int> partner(0, n - 1);
     std::normal_distribution<double> g;
@@ -199,4 +200,117 @@ void expect_block_inverses_match_eigen() {
 TEST(BlockKernels, InvertsBlocksLikeEigenAndRefusesSingularOnes) {
   expect_block_inverses_match_eigen<3>();
   expect_block_inverses_match_eigen<6>();
+}
+
+// ---- single-precision pair blocks -----------------------------------------------------------------
+
+namespace {
+
+// The same random system with its pair blocks stored in single precision, and the double-precision
+// system whose pair blocks are those floats widened back: both hold the same numbers, and the
+// kernels compute in double either way, so every product and solve must give the same bits.
+template <int Dof>
+struct RoundedPair {
+  RandomSystem<Dof> single, rounded;
+  RoundedPair(int n, unsigned seed)
+      : single(n, seed, BlockPrecision::single_precision), rounded(n, seed) {
+    for (std::size_t k = 0; k < rounded.pairs.size(); ++k) rounded.matrix.set_pair_block(k, single.matrix.upper(k));
+  }
+};
+
+template <int Dof>
+void expect_single_precision_products_match_their_rounded_doubles(int n) {
+  const RoundedPair<Dof> s(n, 43 + n);
+  ASSERT_FALSE(s.single.pairs.empty());
+  // The stored blocks are the doubles rounded to nearest float.
+  for (std::size_t k = 0; k < s.single.pairs.size(); ++k)
+    for (int e = 0; e < Dof * Dof; ++e) {
+      const double stored = s.single.matrix.upper(k).data()[e];
+      ASSERT_EQ(stored, static_cast<double>(static_cast<float>(stored)));
+    }
+  Eigen::VectorXd single_y, rounded_y;
+  s.single.matrix.multiply(s.single.x, single_y);
+  s.rounded.matrix.multiply(s.rounded.x, rounded_y);
+  EXPECT_TRUE(same_bits(single_y, rounded_y)) << "N " << n << ", Dof " << Dof;
+  // And the product is the double matrix's within the float rounding.
+  EXPECT_LE((single_y - s.single.reference).norm(), 1e-12 * s.single.reference.norm());
+  Eigen::VectorXd exact;
+  const RandomSystem<Dof> original(n, 43 + n);
+  original.matrix.multiply(original.x, exact);
+  EXPECT_LE((single_y - exact).norm(), 1e-6 * exact.norm());
+  EXPECT_GT((single_y - exact).norm(), 0.0) << "the blocks were not rounded";
+}
+
+}  // namespace
+
+TEST(SinglePrecisionBlocks, MultiplyAsTheirRoundedDoublesSerialAndParallel) {
+  for (int n : {1, 2, 50, parallel_minimum_particles + 300}) {
+    if (n < 3) continue;  // no pairs to round
+    expect_single_precision_products_match_their_rounded_doubles<3>(n);
+    expect_single_precision_products_match_their_rounded_doubles<6>(n);
+  }
+#ifdef _OPENMP
+  // Row gathers from the single-precision row copies (pattern set with threads) and the scatter.
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(2);
+  const RandomSystem<6> mirrored(parallel_minimum_particles + 500, 11, BlockPrecision::single_precision);
+  Eigen::VectorXd gathered, scattered;
+  mirrored.matrix.multiply(mirrored.x, gathered);
+  omp_set_num_threads(1);
+  mirrored.matrix.multiply(mirrored.x, scattered);
+  omp_set_num_threads(threads);
+  EXPECT_TRUE(same_bits(gathered, scattered));
+#endif
+}
+
+TEST(SinglePrecisionBlocks, BaselineAndAvx2KernelsGiveTheSameBits) {
+  if (!block_kernels::avx2_available()) GTEST_SKIP() << "this CPU has no AVX2";
+  for (int n : {37, parallel_minimum_particles + 100}) {
+    const RandomSystem<6> spheres(n, 23, BlockPrecision::single_precision);
+    const RandomSystem<3> bubbles(n, 29, BlockPrecision::single_precision);
+    Eigen::VectorXd fast6, fast3, slow6, slow3;
+    block_kernels::use_baseline(false);
+    spheres.matrix.multiply(spheres.x, fast6);
+    bubbles.matrix.multiply(bubbles.x, fast3);
+    block_kernels::use_baseline(true);
+    spheres.matrix.multiply(spheres.x, slow6);
+    bubbles.matrix.multiply(bubbles.x, slow3);
+    block_kernels::use_baseline(false);
+    EXPECT_TRUE(same_bits(fast6, slow6)) << "N " << n;
+    EXPECT_TRUE(same_bits(fast3, slow3)) << "N " << n;
+  }
+}
+
+// Every preconditioner's solve on single-precision blocks: the same bits as on their rounded doubles
+// (at the tolerance less the margin the single-precision solve keeps), and on both kernel builds.
+TEST(SinglePrecisionBlocks, SolvesMatchTheirRoundedDoublesOnBothKernelBuilds) {
+  RoundedPair<6> s(300, 31);
+  for (RandomSystem<6>* system : {&s.single, &s.rounded}) {
+    for (int i = 0; i < 300; ++i) system->matrix.diagonal(i) = 40.0 * Eigen::Matrix<double, 6, 6>::Identity();
+  }
+  for (std::size_t k = 0; k < s.single.pairs.size(); ++k) {
+    s.single.matrix.set_pair_block(k, 0.5 * s.single.matrix.upper(k));
+    s.rounded.matrix.set_pair_block(k, s.single.matrix.upper(k));
+  }
+  const double tolerance = 1e-6;
+  for (const auto& [kind, eisenstat] : {std::pair{Preconditioner::block_jacobi, true},
+                                        std::pair{Preconditioner::ssor, true}, std::pair{Preconditioner::ssor, false}}) {
+    std::vector<Eigen::VectorXd> answers;
+    for (bool baseline : {false, true}) {
+      if (baseline && !block_kernels::avx2_available()) continue;
+      block_kernels::use_baseline(baseline);
+      for (const RandomSystem<6>* system : {&s.single, &s.rounded}) {
+        ConjugateGradient<6> cg;
+        cg.set_preconditioner(kind, 1.0, eisenstat);
+        cg.prepare(system->matrix);
+        Eigen::VectorXd x;
+        const double asked = system == &s.single ? tolerance : tolerance - ConjugateGradient<6>::single_precision_margin;
+        ASSERT_TRUE(cg.solve(system->matrix, system->x, x, asked, 500).converged);
+        answers.push_back(x);
+      }
+    }
+    block_kernels::use_baseline(false);
+    for (const Eigen::VectorXd& x : answers)
+      EXPECT_TRUE(same_bits(x, answers.front())) << (kind == Preconditioner::ssor) << eisenstat;
+  }
 }

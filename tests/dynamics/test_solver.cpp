@@ -1,11 +1,15 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <set>
 
 #include "engine/dynamics/block_matrix.hpp"
 #include "engine/dynamics/conjugate_gradient.hpp"
+#include "engine/dynamics/pair_resistance.hpp"
 #include "engine/geometry/neighbours.hpp"
+#include "engine/interactions/lubrication.hpp"
+#include "tests/physics/shear_fixtures.hpp"
 
 using namespace froth;
 
@@ -250,4 +254,111 @@ TEST(SsorPreconditioner, WarmStartAndIterationCapBehaveAsWithBlockJacobi) {
   const SolveReport capped_report = cg.solve(stiff, b, capped, 1e-14, 2);
   EXPECT_FALSE(capped_report.converged);
   EXPECT_EQ(capped_report.iterations, 2);
+}
+
+// ---- single-precision pair blocks (solver.block_precision float) on a real system ---------------
+
+namespace {
+
+// The FLD system of a built configuration (the case's lubrication model on every pair within h_cut,
+// gaps floored at h_min, a far-field drag on the diagonal), assembled twice: with double and with
+// single-precision pair blocks. `load` is the pairs' drive.
+template <int Dof>
+struct RealSystem {
+  BlockSparseMatrix<Dof> exact, single;
+  Eigen::VectorXd load;
+
+  explicit RealSystem(const Case& c) {
+    using froth::testing::box_of;
+    const LeesEdwardsBox box = box_of(c);
+    const auto model = make_lubrication_model(c);
+    const Positions& x = c.particles.positions;
+    const int n = static_cast<int>(x.size());
+    const double a = c.particles.radius;
+    Mat3 strain_rate = Mat3::Zero();
+    strain_rate(0, 1) = strain_rate(1, 0) = 0.5 * c.flow.shear_rate;
+    std::vector<PairIndex> pairs;
+    std::vector<PairResistanceBlocks<Dof>> blocks;
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) {
+        const Vec3 r = box.minimum_image(x[j] - x[i]);
+        const double distance = r.norm();
+        if (distance - 2 * a > c.model.h_cut) continue;
+        const double gap = std::max(distance - 2 * a, c.model.h_min);
+        pairs.push_back({i, j});
+        blocks.push_back(pair_resistance_blocks<Dof>(model->coefficients({distance, gap, a, a}), r / distance,
+                                                     strain_rate));
+      }
+    single.set_block_precision(BlockPrecision::single_precision);
+    load = Eigen::VectorXd::Zero(Dof * n);
+    for (BlockSparseMatrix<Dof>* m : {&exact, &single}) {
+      m->set_pattern(n, pairs);
+      for (std::size_t k = 0; k < pairs.size(); ++k) {
+        m->set_pair_block(k, blocks[k].coupling);
+        m->diagonal(pairs[k].i) += blocks[k].self_1;
+        m->diagonal(pairs[k].j) += blocks[k].self_2;
+      }
+      const double drag = 6 * M_PI * c.flow.viscosity * a;
+      for (int i = 0; i < n; ++i) m->diagonal(i) += drag * Eigen::Matrix<double, Dof, Dof>::Identity();
+    }
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      load.segment<Dof>(Dof * pairs[k].i) += blocks[k].drive.template head<Dof>();
+      load.segment<Dof>(Dof * pairs[k].j) += blocks[k].drive.template tail<Dof>();
+    }
+  }
+};
+
+template <int Dof>
+double residual_against(const BlockSparseMatrix<Dof>& m, const Eigen::VectorXd& x, const Eigen::VectorXd& b) {
+  Eigen::VectorXd ax;
+  m.multiply(x, ax);
+  return (ax - b).norm() / b.norm();
+}
+
+template <int Dof>
+void expect_single_precision_meets_the_tolerance_on_the_double_matrix(const std::string& kind, double phi) {
+  const Case c = froth::testing::built_shear_case(kind, "euler", phi, 400, 3);
+  const RealSystem<Dof> s(c);
+  for (const Preconditioner preconditioner : {Preconditioner::block_jacobi, Preconditioner::ssor})
+    for (const double tolerance : {1e-4, 1e-6}) {
+      ConjugateGradient<Dof> cg;
+      cg.set_preconditioner(preconditioner);
+      Eigen::VectorXd single_x, exact_x;
+      cg.prepare(s.single);
+      const SolveReport report = cg.solve(s.single, s.load, single_x, tolerance, 2000);
+      cg.prepare(s.exact);
+      ASSERT_TRUE(cg.solve(s.exact, s.load, exact_x, tolerance, 2000).converged);
+      ASSERT_TRUE(report.converged) << kind;
+      const std::string what = kind + " tolerance " + std::to_string(tolerance);
+      // The margin: the stored matrix's residual is below tolerance - 1e-7, the double's below tolerance.
+      EXPECT_LE(report.relative_residual, tolerance - ConjugateGradient<Dof>::single_precision_margin) << what;
+      EXPECT_LE(residual_against(s.exact, single_x, s.load), tolerance) << what;
+      // The rounding floor |E x| / |b| is far inside the margin.
+      Eigen::VectorXd exact_product, single_product;
+      s.exact.multiply(single_x, exact_product);
+      s.single.multiply(single_x, single_product);
+      const double floor = (exact_product - single_product).norm() / s.load.norm();
+      EXPECT_GT(floor, 0.0) << what << ": the blocks were not rounded";
+      EXPECT_LT(floor, 0.3 * ConjugateGradient<Dof>::single_precision_margin) << what;
+      // Both answers are within the tolerance of each other (relative to the solution's size).
+      EXPECT_LE((single_x - exact_x).norm(), 50 * tolerance * exact_x.norm()) << what;
+    }
+}
+
+}  // namespace
+
+TEST(SinglePrecisionBlocks, MeetTheToleranceOnTheDoubleMatrixOfRealSystems) {
+  expect_single_precision_meets_the_tolerance_on_the_double_matrix<6>("sphere", 0.3);
+  expect_single_precision_meets_the_tolerance_on_the_double_matrix<6>("sphere", 0.5);
+  expect_single_precision_meets_the_tolerance_on_the_double_matrix<3>("bubble", 0.5);
+}
+
+TEST(SinglePrecisionBlocks, RefuseAToleranceBelowTheFloor) {
+  const RealSystem<6> s(froth::testing::built_shear_case("sphere", "euler", 0.3, 100, 3));
+  ConjugateGradient<6> cg;
+  cg.prepare(s.single);
+  Eigen::VectorXd x;
+  EXPECT_THROW(cg.solve(s.single, s.load, x, 9e-7, 100), std::invalid_argument);
+  EXPECT_TRUE(cg.solve(s.single, s.load, x, 1e-6, 1000).converged);
+  EXPECT_EQ(ConjugateGradient<6>::single_precision_minimum, single_precision_minimum_tolerance);
 }

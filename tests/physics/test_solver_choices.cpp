@@ -4,6 +4,7 @@
 #include "tests/physics/shear_fixtures.hpp"
 
 #include <cstring>
+#include <tuple>
 
 #include "engine/core/parallel.hpp"
 
@@ -109,4 +110,64 @@ TEST(SolverChoices, SsorGivesTheSameBitsOnOneAndTwoThreads) {
   EXPECT_TRUE(same_bits(one.positions, two.positions));
   EXPECT_EQ(one.eta_r, two.eta_r);
 #endif
+}
+
+// solver.block_precision float: the same run within the tolerance (eta_r, positions), on one and two
+// threads bit for bit, with either preconditioner; below its tolerance range the dynamics refuses it.
+namespace {
+
+Case with_float_blocks(Case c) {
+  c.solver.block_precision = "float";
+  return c;
+}
+
+}  // namespace
+
+TEST(SinglePrecisionBlocks, AgreeWithDoubleBlocksWithinTheTolerance) {
+  for (const auto& [kind, integrator, preconditioner] :
+       {std::tuple{"sphere", "euler", "block_jacobi"}, std::tuple{"sphere", "midpoint", "ssor"},
+        std::tuple{"bubble", "midpoint", "block_jacobi"}, std::tuple{"bubble", "euler", "ssor"}}) {
+    const Case c = built_shear_case(kind, integrator, 0.45, 150, 5);
+    const Outcome reference = run_steps(with_solver(c, preconditioner, "previous", 1e-9), 4);
+    const Outcome exact = run_steps(with_solver(c, preconditioner, "previous", 1e-6), 4);
+    const Outcome single = run_steps(with_float_blocks(with_solver(c, preconditioner, "previous", 1e-6)), 4);
+    const std::string what = std::string(kind) + " " + integrator + " " + preconditioner;
+    EXPECT_FALSE(same_bits(single.positions, exact.positions)) << what << ": the float path did not run";
+    const double scale = std::abs(reference.eta_r);
+    EXPECT_LE(std::abs(single.eta_r - reference.eta_r), 1e-5 * scale) << what;
+    EXPECT_LE(std::abs(exact.eta_r - reference.eta_r), 1e-5 * scale) << what;
+    // Rounding the blocks moves no solve by more than the tolerance does: the iterations match within one.
+    EXPECT_NEAR(single.iterations, exact.iterations, 1.0) << what;
+  }
+}
+
+TEST(SinglePrecisionBlocks, GiveTheSameBitsOnOneAndTwoThreads) {
+#ifndef _OPENMP
+  GTEST_SKIP() << "built without OpenMP";
+#else
+  const int previous = omp_get_max_threads();
+  for (const char* preconditioner : {"block_jacobi", "ssor"}) {
+    const Case c = with_float_blocks(with_solver(
+        built_shear_case("sphere", "midpoint", 0.3, parallel_minimum_particles + 200, 8), preconditioner, "latest"));
+    omp_set_num_threads(1);
+    const Outcome one = run_steps(c, 3);
+    omp_set_num_threads(2);
+    const Outcome two = run_steps(c, 3);
+    omp_set_num_threads(previous);
+    EXPECT_TRUE(same_bits(one.positions, two.positions)) << preconditioner;
+    EXPECT_EQ(one.eta_r, two.eta_r) << preconditioner;
+  }
+#endif
+}
+
+TEST(SinglePrecisionBlocks, TheDynamicsRefusesAToleranceBelowTheirRange) {
+  const Case c = with_float_blocks(with_solver(built_shear_case("sphere", "euler", 0.3, 60, 2), "block_jacobi",
+                                               "previous", 1e-7));
+  try {
+    Dynamics d(c, box_of(c), c.particles.positions);
+    FAIL() << "accepted tolerance 1e-7 with float blocks";
+  } catch (const CaseError& e) {
+    EXPECT_EQ(e.path(), "solver.block_precision");
+    EXPECT_NE(std::string(e.what()).find("[1e-06, 1)"), std::string::npos) << e.what();
+  }
 }

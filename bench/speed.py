@@ -135,19 +135,19 @@ def print_target_ratios(rows, counts, repeats, targets):
                                                             statistics.median(values)))
 
 
-def scaling(froth, counts, work, steps, solver):
+def scaling(froth, counts, work, steps, solver_keys):
     rows = []
     for count in counts:
         config, _ = shared_configuration(froth, work, count)
         case = b.froth_case(config, DT, steps * DT, "euler", 2)
-        case["solver"].update(solver)
+        case["solver"].update(solver_keys)
         r = b.run_froth(froth, case, os.path.join(work, "scaling_N%d" % count), measure_memory=True)
         solver = r.get("solver", {})
         rows.append({"N": count, "steps": r["steps"], "seconds_per_step": b.cost_seconds(r) / r["steps"],
                      "wall_seconds_per_step": r["wall_seconds"] / r["steps"],
                      "max_rss_kb": r["max_rss_kb"], "solver": solver})
     print("\nfroth scaling: euler, phi %g, dt %g, %d steps, one thread, CPU seconds%s" %
-          (PHI, DT, steps, ", solver %s" % json.dumps(solver) if solver else ""))
+          (PHI, DT, steps, ", solver %s" % json.dumps(solver_keys) if solver_keys else ""))
     header = "%7s %12s %14s %12s %14s %10s" % ("N", "s/step", "us/step/part", "max RSS MB", "kB/particle",
                                               "exponent")
     print(header)

@@ -13,6 +13,20 @@
 
 namespace froth {
 
+// v.resize(n) for arrays that are rewritten in full after it. Growing past the capacity frees the old
+// array before allocating the new one, with 1/8 headroom: std::vector's resize would copy the old
+// contents across (both arrays resident at once: a run's peak memory) and double the capacity. The
+// pair count creeps up as a shear run starts, so a few such growths happen early; pages of the
+// headroom are not touched until used.
+template <class T>
+void resize_for_overwrite(std::vector<T>& v, std::size_t n) {
+  if (n > v.capacity()) {
+    std::vector<T>().swap(v);
+    v.reserve(n + n / 8);
+  }
+  v.resize(n);
+}
+
 // How the off-diagonal (pair) blocks are stored; the diagonal blocks are always double.
 enum class BlockPrecision { double_precision, single_precision };
 
@@ -135,20 +149,6 @@ class BlockSparseMatrix {
   }
 
  private:
-  // v.resize(n) for arrays that set_pattern and set_pair_block rewrite in full. Growing past the
-  // capacity frees the old array before allocating the new one, with 1/8 headroom: std::vector's
-  // resize would copy the old contents across (both arrays resident at once, the run's peak memory)
-  // and double the capacity. The pair count creeps up as a shear run starts, so a few such growths
-  // happen early; pages of the headroom are not touched until used.
-  template <class T>
-  static void resize_for_overwrite(std::vector<T>& v, std::size_t n) {
-    if (n > v.capacity()) {
-      std::vector<T>().swap(v);
-      v.reserve(n + n / 8);
-    }
-    v.resize(n);
-  }
-
   int rows_ = 0;
   std::vector<Block> diagonal_;
   std::vector<Block> upper_;

@@ -570,7 +570,7 @@ class DynamicsImpl final : public Dynamics::Impl {
         auto& diagonal = matrix_.diagonal(i);
         auto load_i = load.template segment<Dof>(Dof * i);
         matrix_.for_each_pair_of_row(i, [&](int k, bool first) {
-          const PairResistanceBlocks<Dof>& block = pair_blocks_[k];
+          const PairSelfTerms& block = pair_blocks_[k];
           diagonal += first ? block.self_1 : block.self_2;
           load_i += first ? block.drive.template head<Dof>() : block.drive.template tail<Dof>();
         });
@@ -586,11 +586,12 @@ class DynamicsImpl final : public Dynamics::Impl {
     matrix_.set_pattern(n, lubricated_);
     const int count = static_cast<int>(lubricated_.size());
     if (pair_loops_in_parallel()) {
-      pair_blocks_.resize(count);
+      resize_for_overwrite(pair_blocks_, count);
 #pragma omp parallel for schedule(static)
       for (int k = 0; k < count; ++k) {
-        pair_blocks_[k] = resistance_of(lubricated_[k]);
-        matrix_.set_pair_block(k, pair_blocks_[k].coupling);
+        const PairResistanceBlocks<Dof> block = resistance_of(lubricated_[k]);
+        matrix_.set_pair_block(k, block.coupling);
+        pair_blocks_[k] = {block.self_1, block.self_2, block.drive};
       }
       gather_pair_resistance(load);
     } else {
@@ -757,7 +758,13 @@ class DynamicsImpl final : public Dynamics::Impl {
   // Scratch reused every step (fresh allocations of these sizes are page-faulted in each time).
   Positions velocity_, half_positions_, half_wrapped_;
   Vector start_solution_, force_;
-  std::vector<PairResistanceBlocks<Dof>> pair_blocks_;       // implicit integrators in parallel, per pair
+  // Implicit integrators in parallel, per pair: what the row gather adds (the coupling block is already
+  // in the matrix; keeping it here too cost 288 B per sphere pair).
+  struct PairSelfTerms {
+    Eigen::Matrix<double, Dof, Dof> self_1, self_2;
+    Eigen::Matrix<double, 2 * Dof, 1> drive;
+  };
+  std::vector<PairSelfTerms> pair_blocks_;
   std::vector<Eigen::Matrix<double, 2 * Dof, 1>> pair_forces_;  // `inertial`, per lubricated pair
   std::vector<double> squeeze_stiffness_;                      // `inertial`, per lubricated pair
   Vector load_;

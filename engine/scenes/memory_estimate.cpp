@@ -9,15 +9,19 @@ namespace froth {
 
 namespace {
 
-// Peak RSS of `froth run -t 1` (/usr/bin/time -v, 3 steps, 2026-12-16, bench/README.md "Memory
-// estimate"): bubbles phi 0.3: 18.5 MB at N 4000, 36.8 MB at 16000 (1.5 kB per particle); bubbles
-// phi 0.5: 20.5 / 44.7 MB (2.0 kB); spheres phi 0.5 with trajectory and checkpoint: 35.4 / 87.7 MB
-// (4.4 kB, the most), about 18 MB fixed. The estimate takes the worst with a margin of ~1.4.
-// solver.preconditioner ssor keeps five more CG vectors (+0.24 kB per sphere, +0.12 per bubble) and
-// a predictor other than previous one or two solutions (+0.05 kB each): inside that margin
-// (bench/README.md "Solver levers").
+// Peak RSS of `froth run` (/usr/bin/time -v, 3 steps of dt 0.01, marginal N 4000 -> 16000, measured
+// 2026-12-23 after the pair-block arrays stopped doubling and copying as they grow, bench/README.md
+// "Where the memory goes"). One thread: bubbles phi 0.3 1.0 kB per particle, bubbles phi 0.5 1.3 kB,
+// spheres phi 0.3 1.9 kB, spheres phi 0.5 2.7 kB and with trajectory and checkpoint every step 3.1 kB
+// (the most). Two or more threads add the parallel assembly's per-pair self blocks and drives and the
+// pair blocks' row-order copies: bubbles phi 0.5 2.5 kB, spheres phi 0.3 4.1 kB, spheres phi 0.5 with
+// trajectory and checkpoint 7.0 kB (the most; before 2026-12-23 12.2 kB, twice the estimate then).
+// The estimate takes no thread count, so it covers the threaded worst with a margin of ~1.1 (2.5 for
+// one thread), and about 18 MB fixed rounded up. solver.preconditioner ssor keeps five more CG vectors
+// (+0.24 kB per sphere, +0.12 per bubble), a predictor other than previous one or two solutions
+// (+0.05 kB each), and solver.block_precision float saves 0.3-0.6 kB per sphere.
 constexpr std::int64_t fixed_bytes = 24ll << 20;
-constexpr std::int64_t bytes_per_particle = 6000;
+constexpr std::int64_t bytes_per_particle = 8000;
 
 std::optional<std::int64_t> read_number_file(const std::string& path) {
   std::ifstream in(path);

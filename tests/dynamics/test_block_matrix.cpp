@@ -314,3 +314,55 @@ TEST(SinglePrecisionBlocks, SolvesMatchTheirRoundedDoublesOnBothKernelBuilds) {
       EXPECT_TRUE(same_bits(x, answers.front())) << (kind == Preconditioner::ssor) << eisenstat;
   }
 }
+
+// One matrix re-patterned as a run's pair list grows and shrinks (its arrays are reused, grown
+// without copying): every product still matches the block-by-block reference, in both precisions.
+TEST(BlockSparseMatrix, RepatternedMatrixMatchesTheReferenceAsThePairsGrowAndShrink) {
+  for (const BlockPrecision precision : {BlockPrecision::double_precision, BlockPrecision::single_precision}) {
+    BlockSparseMatrix<6> matrix;
+    matrix.set_block_precision(precision);
+    for (const int partners : {1, 3, 2, 6, 1}) {
+      const int n = 200;
+      std::mt19937_64 rng(7 + partners);
+      std::uniform_int_distribution<int> partner(0, n - 1);
+      std::normal_distribution<double> g;
+      std::set<std::pair<int, int>> unique;
+      for (int i = 0; i < n; ++i)
+        for (int m = 0; m < partners; ++m)
+          if (const int j = partner(rng); j != i) unique.insert({std::min(i, j), std::max(i, j)});
+      std::vector<PairIndex> pairs;
+      for (const auto& [i, j] : unique) pairs.push_back({i, j});
+      matrix.set_pattern(n, pairs);
+      for (std::size_t k = 0; k < pairs.size(); ++k) {
+        Eigen::Matrix<double, 6, 6> block;
+        for (int e = 0; e < 36; ++e) block.data()[e] = g(rng);
+        matrix.set_pair_block(k, block);
+      }
+      Eigen::VectorXd x(6 * n), y, reference = Eigen::VectorXd::Zero(6 * n);
+      for (int e = 0; e < 6 * n; ++e) x(e) = g(rng);
+      for (int i = 0; i < n; ++i) {
+        for (int e = 0; e < 36; ++e) matrix.diagonal(i).data()[e] = g(rng);
+        reference.segment<6>(6 * i) += matrix.diagonal(i) * x.segment<6>(6 * i);
+      }
+      for (std::size_t k = 0; k < pairs.size(); ++k) {
+        reference.segment<6>(6 * pairs[k].i) += matrix.upper(k) * x.segment<6>(6 * pairs[k].j);
+        reference.segment<6>(6 * pairs[k].j) += matrix.upper(k).transpose() * x.segment<6>(6 * pairs[k].i);
+      }
+      matrix.multiply(x, y);
+      EXPECT_EQ(matrix.stored_blocks(), static_cast<std::size_t>(n) + pairs.size());
+      EXPECT_LE((y - reference).norm(), 1e-12 * reference.norm()) << partners << " partners";
+    }
+  }
+}
+
+TEST(BlockSparseMatrix, ArraysGrowWithHeadroomAndKeepTheirCapacityWhenTheyShrink) {
+  std::vector<int> v(10, 1);
+  resize_for_overwrite(v, 80);
+  EXPECT_EQ(v.size(), 80u);
+  EXPECT_EQ(v.capacity(), 90u);  // 80 + 80 / 8, not 2 x 10 or a copy's doubling
+  resize_for_overwrite(v, 85);
+  EXPECT_EQ(v.capacity(), 90u);
+  resize_for_overwrite(v, 20);
+  EXPECT_EQ(v.size(), 20u);
+  EXPECT_EQ(v.capacity(), 90u);
+}

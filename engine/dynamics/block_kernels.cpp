@@ -9,13 +9,13 @@ namespace froth::block_kernels {
   void product_rows(const SymmetricRows& a, const double* x, double* y, int begin, int end);     \
   template <int Dof>                                                                             \
   void product_scatter(const SymmetricRows& a, const double* x, double* y);                      \
-  template <int Dof>                                                                             \
-  void diagonal_product(const double* blocks, const double* x, double* y, int begin, int end);   \
-  template <int Dof>                                                                             \
-  void update_rows(const double* inverse_blocks, double alpha, const double* p, const double* q, \
+  template <int Dof, class Real>                                                                 \
+  void diagonal_product(const Real* blocks, const double* x, double* y, int begin, int end);     \
+  template <int Dof, class Real>                                                                 \
+  void update_rows(const Real* inverse_blocks, double alpha, const double* p, const double* q,   \
                    double* x, double* r, double* z, int begin, int end, double* sums);           \
-  template <int Dof>                                                                             \
-  void invert_blocks(const double* blocks, double* inverses, unsigned char* ok, int begin, int end); \
+  template <int Dof, class Real>                                                                 \
+  void invert_blocks(const double* blocks, Real* inverses, unsigned char* ok, int begin, int end); \
   template <int Dof>                                                                             \
   void lower_solve(const SymmetricRows& a, const double* inverse_blocks, double omega, const double* v, \
                    double* y, double* pending);                                                  \
@@ -81,16 +81,16 @@ void symmetric_product_scatter(const SymmetricRows& a, const double* x, double* 
     baseline::product_scatter<Dof>(a, x, y);
 }
 
-template <int Dof>
-void block_diagonal_product(const double* blocks, const double* x, double* y, int begin, int end) {
+template <int Dof, class Real>
+void block_diagonal_product(const Real* blocks, const double* x, double* y, int begin, int end) {
   if (avx2_selected())
     avx2::diagonal_product<Dof>(blocks, x, y, begin, end);
   else
     baseline::diagonal_product<Dof>(blocks, x, y, begin, end);
 }
 
-template <int Dof>
-void cg_update_rows(const double* inverse_blocks, double alpha, const double* p, const double* q, double* x,
+template <int Dof, class Real>
+void cg_update_rows(const Real* inverse_blocks, double alpha, const double* p, const double* q, double* x,
                     double* r, double* z, int begin, int end, double sums[2]) {
   if (avx2_selected())
     avx2::update_rows<Dof>(inverse_blocks, alpha, p, q, x, r, z, begin, end, sums);
@@ -98,8 +98,8 @@ void cg_update_rows(const double* inverse_blocks, double alpha, const double* p,
     baseline::update_rows<Dof>(inverse_blocks, alpha, p, q, x, r, z, begin, end, sums);
 }
 
-template <int Dof>
-void invert_blocks(const double* blocks, double* inverses, unsigned char* ok, int begin, int end) {
+template <int Dof, class Real>
+void invert_blocks(const double* blocks, Real* inverses, unsigned char* ok, int begin, int end) {
   if (avx2_selected())
     avx2::invert_blocks<Dof>(blocks, inverses, ok, begin, end);
   else
@@ -162,8 +162,12 @@ template void symmetric_product_scatter<3>(const SymmetricRows&, const double*, 
 template void symmetric_product_scatter<6>(const SymmetricRows&, const double*, double*);
 template void block_diagonal_product<3>(const double*, const double*, double*, int, int);
 template void block_diagonal_product<6>(const double*, const double*, double*, int, int);
+template void block_diagonal_product<3>(const float*, const double*, double*, int, int);
+template void block_diagonal_product<6>(const float*, const double*, double*, int, int);
 template void invert_blocks<3>(const double*, double*, unsigned char*, int, int);
 template void invert_blocks<6>(const double*, double*, unsigned char*, int, int);
+template void invert_blocks<3>(const double*, float*, unsigned char*, int, int);
+template void invert_blocks<6>(const double*, float*, unsigned char*, int, int);
 template void lower_solve<3>(const SymmetricRows&, const double*, double, const double*, double*, double*);
 template void lower_solve<6>(const SymmetricRows&, const double*, double, const double*, double*, double*);
 template void upper_solve<3>(const SymmetricRows&, const double*, double, const double*, double*, double*);
@@ -185,6 +189,10 @@ template void eisenstat_update<6>(double, const double*, const double*, const do
 template void cg_update_rows<3>(const double*, double, const double*, const double*, double*, double*, double*, int,
                                 int, double[2]);
 template void cg_update_rows<6>(const double*, double, const double*, const double*, double*, double*, double*, int,
+                                int, double[2]);
+template void cg_update_rows<3>(const float*, double, const double*, const double*, double*, double*, double*, int,
+                                int, double[2]);
+template void cg_update_rows<6>(const float*, double, const double*, const double*, double*, double*, double*, int,
                                 int, double[2]);
 
 }  // namespace froth::block_kernels

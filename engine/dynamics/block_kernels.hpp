@@ -34,14 +34,15 @@ void symmetric_product_rows(const SymmetricRows& a, const double* x, double* y, 
 // The same bits as symmetric_product_rows.
 template <int Dof>
 void symmetric_product_scatter(const SymmetricRows& a, const double* x, double* y);
-// y_i = B_i x_i for rows [begin, end) (the block-Jacobi preconditioner).
-template <int Dof>
-void block_diagonal_product(const double* blocks, const double* x, double* y, int begin, int end);
+// y_i = B_i x_i for rows [begin, end) (the block-Jacobi preconditioner). Real: double, or float for
+// inverses stored in single precision (widened exactly, computed in double).
+template <int Dof, class Real>
+void block_diagonal_product(const Real* blocks, const double* x, double* y, int begin, int end);
 
 // One conjugate-gradient update on rows [begin, end): x += alpha p, r -= alpha q, z = B r with the
-// preconditioner's blocks B, and sums = {r . r, r . z} over these rows in row order.
-template <int Dof>
-void cg_update_rows(const double* inverse_blocks, double alpha, const double* p, const double* q, double* x,
+// preconditioner's blocks B (double or float), and sums = {r . r, r . z} over these rows in row order.
+template <int Dof, class Real>
+void cg_update_rows(const Real* inverse_blocks, double alpha, const double* p, const double* q, double* x,
                     double* r, double* z, int begin, int end, double sums[2]);
 
 // The SSOR preconditioner's triangular sweeps with P = D / omega + L, one thread, rows in order (so
@@ -78,9 +79,10 @@ double cg_step_rows(double alpha, const double* p, const double* q, double* x, d
 
 // inverses_i = blocks_i^-1 for symmetric positive definite blocks [begin, end), through Cholesky
 // factors; ok_i = 0 where a pivot is not positive or the pivots' spread flags a numerically singular
-// block (inverses_i is then meaningless: the caller inverts it another way).
-template <int Dof>
-void invert_blocks(const double* blocks, double* inverses, unsigned char* ok, int begin, int end);
+// block (inverses_i is then meaningless: the caller inverts it another way). Real float: each entry of
+// the double inverse rounded to the nearest float.
+template <int Dof, class Real>
+void invert_blocks(const double* blocks, Real* inverses, unsigned char* ok, int begin, int end);
 
 // Whether this CPU (and this build) can run the AVX2 kernels.
 bool avx2_available();

@@ -121,8 +121,8 @@ void product_scatter(const SymmetricRows& a, const double* x, double* y) {
     product_scatter_of<Dof>(a, a.upper, x, y);
 }
 
-template <int Dof>
-void diagonal_product(const double* blocks, const double* x, double* y, int begin, int end) {
+template <int Dof, class Real>
+void diagonal_product(const Real* blocks, const double* x, double* y, int begin, int end) {
   constexpr int size = Dof * Dof;
   for (int i = begin; i < end; ++i) {
     double sum[Dof] = {};
@@ -205,8 +205,8 @@ inline double block_dot(const double* __restrict a, const double* __restrict b) 
     return (a[0] * b[0] + a[1] * b[1]) + a[2] * b[2];
 }
 
-template <int Dof>
-void update_rows(const double* inverse_blocks, double alpha, const double* p, const double* q, double* x, double* r,
+template <int Dof, class Real>
+void update_rows(const Real* inverse_blocks, double alpha, const double* p, const double* q, double* x, double* r,
                  double* z, int begin, int end, double* sums) {
   constexpr int size = Dof * Dof;
   double rr = 0.0, rz = 0.0;
@@ -401,8 +401,10 @@ inline void invert_lanes(const double (&block)[Dof * Dof][4], double (&inverse)[
     }
 }
 
-template <int Dof>
-void invert_blocks(const double* blocks, double* inverses, unsigned char* ok, int begin, int end) {
+// Inverses stored as double, or rounded to the nearest float (the block-Jacobi preconditioner with
+// single-precision blocks).
+template <int Dof, class Real>
+void invert_blocks(const double* blocks, Real* inverses, unsigned char* ok, int begin, int end) {
   constexpr int size = Dof * Dof, lanes = 4;
   for (int first = begin; first < end; first += lanes) {
     double block[size][lanes], inverse[size][lanes];
@@ -414,7 +416,7 @@ void invert_blocks(const double* blocks, double* inverses, unsigned char* ok, in
     }
     invert_lanes<Dof>(block, inverse, lane_ok);
     for (int l = 0; l < lanes && first + l < end; ++l) {
-      for (int e = 0; e < size; ++e) inverses[size * (first + l) + e] = inverse[e][l];
+      for (int e = 0; e < size; ++e) inverses[size * (first + l) + e] = static_cast<Real>(inverse[e][l]);
       ok[first + l] = lane_ok[l] ? 1 : 0;
     }
   }
@@ -427,12 +429,20 @@ template void product_scatter<3>(const SymmetricRows&, const double*, double*);
 template void product_scatter<6>(const SymmetricRows&, const double*, double*);
 template void diagonal_product<3>(const double*, const double*, double*, int, int);
 template void diagonal_product<6>(const double*, const double*, double*, int, int);
+template void diagonal_product<3>(const float*, const double*, double*, int, int);
+template void diagonal_product<6>(const float*, const double*, double*, int, int);
 template void update_rows<3>(const double*, double, const double*, const double*, double*, double*, double*, int, int,
                              double*);
 template void update_rows<6>(const double*, double, const double*, const double*, double*, double*, double*, int, int,
                              double*);
+template void update_rows<3>(const float*, double, const double*, const double*, double*, double*, double*, int, int,
+                             double*);
+template void update_rows<6>(const float*, double, const double*, const double*, double*, double*, double*, int, int,
+                             double*);
 template void invert_blocks<3>(const double*, double*, unsigned char*, int, int);
 template void invert_blocks<6>(const double*, double*, unsigned char*, int, int);
+template void invert_blocks<3>(const double*, float*, unsigned char*, int, int);
+template void invert_blocks<6>(const double*, float*, unsigned char*, int, int);
 template void lower_solve<3>(const SymmetricRows&, const double*, double, const double*, double*, double*);
 template void lower_solve<6>(const SymmetricRows&, const double*, double, const double*, double*, double*);
 template void upper_solve<3>(const SymmetricRows&, const double*, double, const double*, double*, double*);

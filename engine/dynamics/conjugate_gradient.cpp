@@ -44,9 +44,42 @@ Eigen::Matrix<double, Dof, Dof> pseudo_inverse(const Eigen::Matrix<double, Dof, 
 
 }  // namespace
 
+// M = fl(B) is positive definite when |fl(B) - B|_2 < lambda_min(B) = 1 / lambda_max(D). With
+// |fl(B) - B|_2 <= |fl(B) - B|_F <= 2^-24 |B|_F and lambda_max(D) <= |D|_F, a sufficient condition is
+// 2^-24 |B|_F |D|_F < 1 (a Frobenius condition number below 1.7e7; FLD blocks have 1e1-1e4). It is
+// asked with a factor 4 to spare, and refused outright for a block Cholesky refused (pseudo-inverted:
+// singular, its rounding could turn a zero eigenvalue negative and break the CG).
+template <int Dof>
+bool ConjugateGradient<Dof>::prepare_single_inverses(const BlockSparseMatrix<Dof>& matrix) {
+  const int n = matrix.block_rows();
+  resize_for_overwrite(inverse_single_, n);
+  invertible_.resize(n);
+  const double* blocks = matrix.diagonal(0).data();
+  float* inverses = inverse_single_.front().data();
+  for_each_chunk(n, update_chunk, [&](int, int begin, int end) {
+    block_kernels::invert_blocks<Dof>(blocks, inverses, invertible_.data(), begin, end);
+    for (int i = begin; i < end; ++i) {
+      const double bound = 0x1p-24 * inverse_single_[i].template cast<double>().norm() * matrix.diagonal(i).norm();
+      if (!(bound < 0.25)) invertible_[i] = 0;
+    }
+  });
+  return std::all_of(invertible_.begin(), invertible_.end(), [](unsigned char ok) { return ok != 0; });
+}
+
 template <int Dof>
 void ConjugateGradient<Dof>::prepare(const BlockSparseMatrix<Dof>& matrix) {
   const int n = matrix.block_rows();
+  rows_ = n;
+  single_inverses_ = false;
+  if (n > 0 && matrix.single_precision() && kind_ == Preconditioner::block_jacobi) {
+    single_inverses_ = prepare_single_inverses(matrix);
+    if (single_inverses_) {
+      std::vector<Eigen::Matrix<double, Dof, Dof>>().swap(inverse_diagonal_);
+      all_invertible_ = true;
+      return;
+    }
+  }
+  std::vector<Eigen::Matrix<float, Dof, Dof>>().swap(inverse_single_);
   inverse_diagonal_.resize(n);
   invertible_.resize(n);
   if (n == 0) return;
@@ -131,11 +164,13 @@ void ConjugateGradient<Dof>::precondition(const BlockSparseMatrix<Dof>& matrix, 
                                           Eigen::VectorXd& z) {
   if (kind_ == Preconditioner::ssor) return ssor(matrix, r, z);
   z.resize(r.size());
-  const int n = static_cast<int>(inverse_diagonal_.size());
+  const int n = rows_;
   if (n == 0) return;
-  const double* blocks = inverse_diagonal_.front().data();
   for_each_chunk(n, update_chunk, [&](int, int begin, int end) {
-    block_kernels::block_diagonal_product<Dof>(blocks, r.data(), z.data(), begin, end);
+    if (single_inverses_)
+      block_kernels::block_diagonal_product<Dof>(inverse_single_.front().data(), r.data(), z.data(), begin, end);
+    else
+      block_kernels::block_diagonal_product<Dof>(inverse_diagonal_.front().data(), r.data(), z.data(), begin, end);
   });
 }
 
@@ -163,7 +198,7 @@ std::pair<double, double> ConjugateGradient<Dof>::update(const BlockSparseMatrix
                                                          Eigen::VectorXd& x) {
   // One pass instead of five over the vectors; the chunks' sums are added in chunk order, so the
   // result does not depend on the thread count.
-  const int n = static_cast<int>(inverse_diagonal_.size());
+  const int n = rows_;
   z_.resize(r_.size());
   const int chunks = (n + update_chunk - 1) / update_chunk;
   chunk_sums_.resize(2 * chunks);
@@ -176,10 +211,13 @@ std::pair<double, double> ConjugateGradient<Dof>::update(const BlockSparseMatrix
     ssor(matrix, r_, z_);
     return {rr, deterministic_dot(r_, z_)};
   }
-  const double* blocks = n > 0 ? inverse_diagonal_.front().data() : nullptr;
   for_each_chunk(n, update_chunk, [&](int c, int begin, int end) {
-    block_kernels::cg_update_rows<Dof>(blocks, alpha, p_.data(), q_.data(), x.data(), r_.data(), z_.data(), begin,
-                                       end, &chunk_sums_[2 * c]);
+    if (single_inverses_)
+      block_kernels::cg_update_rows<Dof>(inverse_single_.front().data(), alpha, p_.data(), q_.data(), x.data(),
+                                         r_.data(), z_.data(), begin, end, &chunk_sums_[2 * c]);
+    else
+      block_kernels::cg_update_rows<Dof>(inverse_diagonal_.front().data(), alpha, p_.data(), q_.data(), x.data(),
+                                         r_.data(), z_.data(), begin, end, &chunk_sums_[2 * c]);
   });
   double rr = 0, rz = 0;
   for (int c = 0; c < chunks; ++c) {
@@ -192,7 +230,7 @@ std::pair<double, double> ConjugateGradient<Dof>::update(const BlockSparseMatrix
 template <int Dof>
 void ConjugateGradient<Dof>::update_direction(double beta) {
   // In the update's row ranges: each thread writes the rows it will read next, not the whole vector.
-  for_each_chunk(static_cast<int>(inverse_diagonal_.size()), update_chunk, [&](int, int begin, int end) {
+  for_each_chunk(rows_, update_chunk, [&](int, int begin, int end) {
     const Eigen::Index start = Dof * begin, length = Dof * (end - begin);
     p_.segment(start, length) = z_.segment(start, length) + beta * p_.segment(start, length);
   });
@@ -205,6 +243,8 @@ SolveReport ConjugateGradient<Dof>::solve(const BlockSparseMatrix<Dof>& matrix, 
     throw std::invalid_argument("single-precision pair blocks need a solver tolerance of at least 1e-06");
   const double tolerance =
       matrix.single_precision() ? requested_tolerance - single_precision_margin : requested_tolerance;
+  if (rows_ != matrix.block_rows() || (single_inverses_ && kind_ != Preconditioner::block_jacobi))
+    throw std::logic_error("ConjugateGradient::solve: prepare the preconditioner for this matrix first");
   SolveReport report;
   if (x.size() != b.size()) x = Eigen::VectorXd::Zero(b.size());
   const double b_norm = std::sqrt(deterministic_dot(b, b));

@@ -36,8 +36,13 @@ class ConjugateGradient {
     eisenstat_ = eisenstat;
   }
   Preconditioner preconditioner() const { return kind_; }
-  // Factorises the diagonal blocks for the preconditioner; call after each assembly.
+  // Factorises the diagonal blocks for the preconditioner; call after each assembly (and after
+  // set_preconditioner). Block Jacobi on a matrix with single-precision pair blocks stores the
+  // inverses in single precision too, when every block's rounded inverse is provably still positive
+  // definite (else, for that assembly, in double).
   void prepare(const BlockSparseMatrix<Dof>& matrix);
+  // Whether the last prepare stored the preconditioner's inverses in single precision.
+  bool single_precision_inverses() const { return single_inverses_; }
   // Solves A x = b starting from x (the warm start). |A x - b| / |b| <= tolerance on return if converged.
   // With single-precision pair blocks A is the stored matrix A + E: the solve then stops
   // single_precision_margin below the tolerance, so that the residual against the double A, at most
@@ -66,7 +71,12 @@ class ConjugateGradient {
   std::pair<double, double> update(const BlockSparseMatrix<Dof>& matrix, double alpha, Eigen::VectorXd& x);
   void update_direction(double beta);  // p = z + beta p
   static constexpr int update_chunk = 512;  // particles per parallel range and partial sum
+  // Block Jacobi with single-precision inverses, when every block allows it (prepare).
+  bool prepare_single_inverses(const BlockSparseMatrix<Dof>& matrix);
   std::vector<Eigen::Matrix<double, Dof, Dof>> inverse_diagonal_;
+  std::vector<Eigen::Matrix<float, Dof, Dof>> inverse_single_;  // instead of inverse_diagonal_
+  bool single_inverses_ = false;
+  int rows_ = 0;  // block rows of the last prepare
   std::vector<unsigned char> invertible_;  // per block: Cholesky succeeded
   Preconditioner kind_ = Preconditioner::block_jacobi;
   double omega_ = 1.0;

@@ -19,7 +19,7 @@ namespace {
 // The estimate takes no thread count, so it covers the threaded worst with a margin of ~1.1 (2.5 for
 // one thread), and about 18 MB fixed rounded up. solver.preconditioner ssor keeps five more CG vectors
 // (+0.24 kB per sphere, +0.12 per bubble), a predictor other than previous one or two solutions
-// (+0.05 kB each), and solver.block_precision float saves 0.3-0.6 kB per sphere.
+// (+0.05 kB each), and solver.block_precision float saves 0.5-0.8 kB per sphere.
 constexpr std::int64_t fixed_bytes = 24ll << 20;
 constexpr std::int64_t bytes_per_particle = 8000;
 

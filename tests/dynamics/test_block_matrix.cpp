@@ -281,8 +281,10 @@ TEST(SinglePrecisionBlocks, BaselineAndAvx2KernelsGiveTheSameBits) {
   }
 }
 
-// Every preconditioner's solve on single-precision blocks: the same bits as on their rounded doubles
-// (at the tolerance less the margin the single-precision solve keeps), and on both kernel builds.
+// Every preconditioner's solve on single-precision blocks gives the same bits on both kernel builds.
+// SSOR's (double inverses) are also those of the solve on the rounded doubles (at the tolerance less
+// the margin the single-precision solve keeps); block Jacobi's store the inverses in single precision
+// too, so its solve differs from that one (within the tolerance).
 TEST(SinglePrecisionBlocks, SolvesMatchTheirRoundedDoublesOnBothKernelBuilds) {
   RoundedPair<6> s(300, 31);
   for (RandomSystem<6>* system : {&s.single, &s.rounded}) {
@@ -295,24 +297,54 @@ TEST(SinglePrecisionBlocks, SolvesMatchTheirRoundedDoublesOnBothKernelBuilds) {
   const double tolerance = 1e-6;
   for (const auto& [kind, eisenstat] : {std::pair{Preconditioner::block_jacobi, true},
                                         std::pair{Preconditioner::ssor, true}, std::pair{Preconditioner::ssor, false}}) {
-    std::vector<Eigen::VectorXd> answers;
+    const bool jacobi = kind == Preconditioner::block_jacobi;
+    std::vector<Eigen::VectorXd> single_answers, rounded_answers;
     for (bool baseline : {false, true}) {
       if (baseline && !block_kernels::avx2_available()) continue;
       block_kernels::use_baseline(baseline);
       for (const RandomSystem<6>* system : {&s.single, &s.rounded}) {
+        const bool single = system == &s.single;
         ConjugateGradient<6> cg;
         cg.set_preconditioner(kind, 1.0, eisenstat);
         cg.prepare(system->matrix);
+        EXPECT_EQ(cg.single_precision_inverses(), single && jacobi);
         Eigen::VectorXd x;
-        const double asked = system == &s.single ? tolerance : tolerance - ConjugateGradient<6>::single_precision_margin;
+        const double asked = single ? tolerance : tolerance - ConjugateGradient<6>::single_precision_margin;
         ASSERT_TRUE(cg.solve(system->matrix, system->x, x, asked, 500).converged);
-        answers.push_back(x);
+        (single ? single_answers : rounded_answers).push_back(x);
       }
     }
     block_kernels::use_baseline(false);
-    for (const Eigen::VectorXd& x : answers)
-      EXPECT_TRUE(same_bits(x, answers.front())) << (kind == Preconditioner::ssor) << eisenstat;
+    for (const Eigen::VectorXd& x : single_answers) EXPECT_TRUE(same_bits(x, single_answers.front())) << !jacobi << eisenstat;
+    for (const Eigen::VectorXd& x : rounded_answers) EXPECT_TRUE(same_bits(x, rounded_answers.front()));
+    EXPECT_EQ(same_bits(single_answers.front(), rounded_answers.front()), !jacobi) << !jacobi << eisenstat;
+    EXPECT_LE((single_answers.front() - rounded_answers.front()).norm(), 1e-5 * rounded_answers.front().norm());
   }
+}
+
+// Inverses in single precision are the double inverses rounded to nearest, on both builds.
+TEST(BlockKernels, SinglePrecisionInversesAreTheDoubleInversesRounded) {
+  using Block = Eigen::Matrix<double, 6, 6>;
+  std::mt19937_64 rng(43);
+  std::normal_distribution<double> g;
+  const int n = 9;
+  std::vector<Block> blocks(n), inverses(n);
+  std::vector<Eigen::Matrix<float, 6, 6>> single(n), single_baseline(n);
+  for (Block& b : blocks) {
+    Block a;
+    for (int e = 0; e < 36; ++e) a.data()[e] = g(rng);
+    b = a * a.transpose() + 0.1 * Block::Identity();
+  }
+  std::vector<unsigned char> ok(n), single_ok(n), baseline_ok(n);
+  block_kernels::invert_blocks<6>(blocks[0].data(), inverses[0].data(), ok.data(), 0, n);
+  block_kernels::invert_blocks<6>(blocks[0].data(), single[0].data(), single_ok.data(), 0, n);
+  EXPECT_EQ(ok, single_ok);
+  for (int i = 0; i < n; ++i) EXPECT_EQ(single[i], inverses[i].cast<float>()) << i;
+  if (!block_kernels::avx2_available()) return;
+  block_kernels::use_baseline(true);
+  block_kernels::invert_blocks<6>(blocks[0].data(), single_baseline[0].data(), baseline_ok.data(), 0, n);
+  block_kernels::use_baseline(false);
+  for (int i = 0; i < n; ++i) EXPECT_EQ(single[i], single_baseline[i]) << i;
 }
 
 // One matrix re-patterned as a run's pair list grows and shrinks (its arrays are reused, grown

@@ -325,8 +325,11 @@ void expect_single_precision_meets_the_tolerance_on_the_double_matrix(const std:
       cg.set_preconditioner(preconditioner);
       Eigen::VectorXd single_x, exact_x;
       cg.prepare(s.single);
+      // Block Jacobi keeps its inverses in single precision too (every FLD block is well conditioned).
+      EXPECT_EQ(cg.single_precision_inverses(), preconditioner == Preconditioner::block_jacobi) << kind;
       const SolveReport report = cg.solve(s.single, s.load, single_x, tolerance, 2000);
       cg.prepare(s.exact);
+      EXPECT_FALSE(cg.single_precision_inverses());
       ASSERT_TRUE(cg.solve(s.exact, s.load, exact_x, tolerance, 2000).converged);
       ASSERT_TRUE(report.converged) << kind;
       const std::string what = kind + " tolerance " + std::to_string(tolerance);
@@ -361,4 +364,31 @@ TEST(SinglePrecisionBlocks, RefuseAToleranceBelowTheFloor) {
   EXPECT_THROW(cg.solve(s.single, s.load, x, 9e-7, 100), std::invalid_argument);
   EXPECT_TRUE(cg.solve(s.single, s.load, x, 1e-6, 1000).converged);
   EXPECT_EQ(ConjugateGradient<6>::single_precision_minimum, single_precision_minimum_tolerance);
+}
+
+// A singular diagonal block (two bubbles without far field) is pseudo-inverted: its rounding to float
+// could turn a zero eigenvalue negative, so block Jacobi keeps that assembly's inverses in double,
+// and the consistent system solves as with double blocks.
+TEST(SinglePrecisionBlocks, SingularBlocksKeepDoubleInversesAndSolve) {
+  SingularPairSystem reference;
+  BlockSparseMatrix<3> m;
+  m.set_block_precision(BlockPrecision::single_precision);
+  m.set_pattern(2, std::vector<PairIndex>{{0, 1}});
+  m.diagonal(0) = reference.m.diagonal(0);
+  m.diagonal(1) = reference.m.diagonal(1);
+  m.set_pair_block(0, reference.m.upper(0));
+  ConjugateGradient<3> cg;
+  cg.prepare(m);
+  EXPECT_FALSE(cg.single_precision_inverses());
+  Eigen::VectorXd x;
+  const SolveReport report = cg.solve(m, reference.b, x, 1e-6, 50);
+  ASSERT_TRUE(report.converged) << report.relative_residual;
+  EXPECT_NEAR(reference.n.dot(x.segment<3>(0) - x.segment<3>(3)), 1.0 / 7.5, 1e-6 / 7.5);
+}
+
+TEST(ConjugateGradient, RefusesToSolveWithAPreconditionerPreparedForAnotherMatrix) {
+  SingularPairSystem s;
+  ConjugateGradient<3> cg;
+  Eigen::VectorXd x;
+  EXPECT_THROW(cg.solve(s.m, s.b, x, 1e-6, 50), std::logic_error);  // never prepared
 }

@@ -315,7 +315,8 @@ TEST(SinglePrecisionBlocks, SolvesMatchTheirRoundedDoublesOnBothKernelBuilds) {
       }
     }
     block_kernels::use_baseline(false);
-    for (const Eigen::VectorXd& x : single_answers) EXPECT_TRUE(same_bits(x, single_answers.front())) << !jacobi << eisenstat;
+    for (const Eigen::VectorXd& x : single_answers)
+      EXPECT_TRUE(same_bits(x, single_answers.front())) << !jacobi << eisenstat;
     for (const Eigen::VectorXd& x : rounded_answers) EXPECT_TRUE(same_bits(x, rounded_answers.front()));
     EXPECT_EQ(same_bits(single_answers.front(), rounded_answers.front()), !jacobi) << !jacobi << eisenstat;
     EXPECT_LE((single_answers.front() - rounded_answers.front()).norm(), 1e-5 * rounded_answers.front().norm());

@@ -171,3 +171,19 @@ TEST(SinglePrecisionBlocks, TheDynamicsRefusesAToleranceBelowTheirRange) {
     EXPECT_NE(std::string(e.what()).find("[1e-06, 1)"), std::string::npos) << e.what();
   }
 }
+
+// Float blocks hold nothing a checkpoint must carry: the matrix is assembled afresh from the state
+// every step, so a resumed run continues the uninterrupted one bit for bit.
+TEST(SinglePrecisionBlocks, ResumedRunsContinueBitForBit) {
+  for (const char* preconditioner : {"block_jacobi", "ssor"}) {
+    const Case c = with_float_blocks(with_solver(built_shear_case("sphere", "midpoint", 0.4, 120, 3), preconditioner,
+                                                 "latest"));
+    const Outcome uninterrupted = run_steps(c, 6);
+    Dynamics first(c, box_of(c), c.particles.positions);
+    for (int s = 0; s < 3; ++s) first.step(true);
+    Dynamics resumed(c, box_of(c), c.particles.positions);
+    resumed.restore(first.state());
+    for (int s = 0; s < 3; ++s) resumed.step(true);
+    EXPECT_TRUE(same_bits(resumed.positions(), uninterrupted.positions)) << preconditioner;
+  }
+}

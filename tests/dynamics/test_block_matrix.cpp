@@ -114,11 +114,14 @@ TEST(BlockSparseMatrix, ScatterAndBothRowGathersGiveTheSameBits) {
 #endif
 }
 
-TEST(BlockSparseMatrix, BaselineAndAvx2KernelsGiveTheSameBits) {
-  if (!block_kernels::avx2_available()) GTEST_SKIP() << "this CPU has no AVX2";
+namespace {
+
+// The AVX2 and the baseline kernels' products of random systems (spheres and bubbles, serial and
+// parallel sizes) with pair blocks stored at `precision`, bit for bit.
+void expect_both_kernel_builds_multiply_alike(BlockPrecision precision) {
   for (int n : {37, parallel_minimum_particles + 100}) {
-    const RandomSystem<6> spheres(n, 23);
-    const RandomSystem<3> bubbles(n, 29);
+    const RandomSystem<6> spheres(n, 23, precision);
+    const RandomSystem<3> bubbles(n, 29, precision);
     Eigen::VectorXd fast6, fast3, slow6, slow3;
     block_kernels::use_baseline(false);
     ASSERT_STREQ(block_kernels::instruction_set(), "avx2");
@@ -132,6 +135,13 @@ TEST(BlockSparseMatrix, BaselineAndAvx2KernelsGiveTheSameBits) {
     EXPECT_TRUE(same_bits(fast6, slow6)) << "N " << n;
     EXPECT_TRUE(same_bits(fast3, slow3)) << "N " << n;
   }
+}
+
+}  // namespace
+
+TEST(BlockSparseMatrix, BaselineAndAvx2KernelsGiveTheSameBits) {
+  if (!block_kernels::avx2_available()) GTEST_SKIP() << "this CPU has no AVX2";
+  expect_both_kernel_builds_multiply_alike(BlockPrecision::double_precision);
 }
 
 TEST(BlockSparseMatrix, BaselineAndAvx2PreconditionersGiveTheSameSolve) {
@@ -265,20 +275,7 @@ TEST(SinglePrecisionBlocks, MultiplyAsTheirRoundedDoublesSerialAndParallel) {
 
 TEST(SinglePrecisionBlocks, BaselineAndAvx2KernelsGiveTheSameBits) {
   if (!block_kernels::avx2_available()) GTEST_SKIP() << "this CPU has no AVX2";
-  for (int n : {37, parallel_minimum_particles + 100}) {
-    const RandomSystem<6> spheres(n, 23, BlockPrecision::single_precision);
-    const RandomSystem<3> bubbles(n, 29, BlockPrecision::single_precision);
-    Eigen::VectorXd fast6, fast3, slow6, slow3;
-    block_kernels::use_baseline(false);
-    spheres.matrix.multiply(spheres.x, fast6);
-    bubbles.matrix.multiply(bubbles.x, fast3);
-    block_kernels::use_baseline(true);
-    spheres.matrix.multiply(spheres.x, slow6);
-    bubbles.matrix.multiply(bubbles.x, slow3);
-    block_kernels::use_baseline(false);
-    EXPECT_TRUE(same_bits(fast6, slow6)) << "N " << n;
-    EXPECT_TRUE(same_bits(fast3, slow3)) << "N " << n;
-  }
+  expect_both_kernel_builds_multiply_alike(BlockPrecision::single_precision);
 }
 
 // Every preconditioner's solve on single-precision blocks gives the same bits on both kernel builds.

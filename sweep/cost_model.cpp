@@ -16,19 +16,35 @@ struct IterationLine {
   std::string_view kind, lubrication;
   double a, b;
 };
-// One euler step, microseconds per particle: e0 + e1 phi + iterations (i0 + i1 phi).
+// One euler step, microseconds per particle: (e0 + e1 phi + iterations (i0 + i1 phi)) (N / 1000)^size_exponent
+// (the caches: a sphere's 6x6 blocks leave them at smaller N than a bubble's 3x3).
 struct StepCost {
   std::string_view kind;
-  double e0, e1, i0, i1;
+  double e0, e1, i0, i1, size_exponent;
+};
+// Iterations x (1 + kappa) per decade of tolerance below 1e-4, + growth per decade of N above 1000
+// (a larger system's worst cluster is worse); SSOR takes ssor_iterations of block Jacobi's iterations,
+// each costing ssor_iteration_cost of one of block Jacobi's.
+struct SolverCost {
+  std::string_view kind;
+  double kappa, growth, ssor_iterations, ssor_iteration_cost;
+};
+// midpoint: x euler at the same iterations (two evaluations and solves, the second warm-started);
+// inertial: no solve, us per particle-step inertial0 + inertial1 phi.
+struct IntegratorCost {
+  std::string_view kind;
+  double midpoint, inertial0, inertial1;
 };
 
 // ---- The coefficients: printed by bench/cost_model/calibrate.py (its docstring derives the model) ----
-// Fitted 2026-12-16 20:18 UTC to the cpu_seconds (process CPU of the stepping loop, one thread) and
-// solver.iterations_mean of the 484 done euler cases of /work/runs/{figure10, reference, ladder,
-// ladder-spheres, elastic, overlapping}.db (bubbles and spheres, N 1000 and 4000, phi 0.1-0.5,
-// tolerance 1e-4; read-only copies). In-sample error per campaign: median estimate/measured
-// 0.84-1.01, 95 % of the cases within x1.25 (docs/campaigns.md "Cost before it runs").
-// The other constants come from where the databases hold nothing (calibrate.py SOURCES):
+// Fitted 2026-12-23 (eighth session) by `calibrate.py /work/runs/calib/calib.db /work/runs/cost-check.db
+// --keep-lines` to the one-thread runs of campaigns/cost-calibration.json (120 cases: N 1000, 8000 and
+// 27 000, the three integrators, tolerances 1e-4 and 1e-6, block Jacobi and SSOR; engine 5fa095c) and
+// of figure10-quick, fidelity-quick and errata-ladder on f0f0248 (168 cases). In sample, 95 % of the
+// 288 cases within x1.25 (0.73-1.40); each database under the fit to the other: sums x0.93 and x0.88.
+// The iteration lines' levels are the 2026-12-16 fit to the 484 steady euler cases of the Figure 10
+// study's databases (calibrate.py KEPT_LINES: the calibration's short runs have fewer iterations than a
+// steady run); kappa, the growth with N and SSOR's factors come from the calibration's twins.
 constexpr IterationLine iteration_lines[] = {
     {"bubble", "*", 3.112, 10.19},
     {"bubble", "exact", 2.773, 9.004},
@@ -37,23 +53,22 @@ constexpr IterationLine iteration_lines[] = {
     {"sphere", "full", 4.589, 14.5},
     {"sphere", "published", 3.882, 18.44},
 };
-// The step costs and the size exponent were refitted 2026-12-23 (seventh session) after the branch-free
-// pair pass (f0f0248: bubbles 20 % cheaper per step) to the 84 one-thread euler cases of figure10-quick
-// and errata-ladder run on that engine (/work/runs/cost-check.db; with their measured iterations
-// est/measured 0.90-1.07); the iteration lines above are the 484-case fit (the iterations did not
-// change: results are bit for bit those of before).
 constexpr StepCost step_costs[] = {
-    {"bubble", 0.07577, 1.296, 0.01583, 0.03365},
-    {"sphere", 0.2455, 0.6484, 0.009989, 0.1209},
+    {"bubble", 0.05984, 1.318, 0.01288, 0.03336, 0},
+    {"sphere", 0.1334, 1.135, 0.02069, 0.07174, 0.09},
 };
-constexpr double size_exponent = 0.05;       // x (N / 1000)^this: caches (speed.py N 1000 -> 8000: 0.01-0.06)
-constexpr double tolerance_kappa = 0.5556;   // iterations x (1 + this per decade below 1e-4): 9 -> 19 at 1e-6
-constexpr double midpoint_factor = 2;        // two evaluations and solves per step (bench: 1.65-2.26 x euler)
-constexpr double inertial_factor = 0.26;     // x euler at 1e-4 (bench/README.md, same-run ratio)
+constexpr SolverCost solver_costs[] = {
+    {"bubble", 0.4325, 0.6587, 0.5078, 0.9918},
+    {"sphere", 0.7721, 1.669, 0.4734, 1.713},
+};
+constexpr IntegratorCost integrator_costs[] = {
+    {"bubble", 1.875, 0.01706, 1.011},
+    {"sphere", 1.912, 0.03046, 0.4811},
+};
 constexpr double step_seconds = 2.2e-05;     // per-step overhead (calibrate.py --measure-frames)
 constexpr double frame_seconds = 9e-05, frame_seconds_per_particle = 1.2e-06;  // a trajectory/checkpoint frame
-constexpr double build_us_per_particle = 18.16, build_us_per_particle_phi = 107;  // configuration built
-constexpr double cached_us_per_particle = 7.733;                                   // read from the cache
+constexpr double build_us_per_particle = 15.79, build_us_per_particle_phi = 141.8;  // configuration built
+constexpr double cached_us_per_particle = 4.876;                                    // read from the cache
 // Mixed sizes: a step costs 1 + o0 + o1 phi + (s0 + s1 phi) (rho^3 - 1) times one size's, rho the
 // expected largest radius over the reference radius (the largest pair sizes the culling). Fitted
 // 2026-12-23 to bench/cost_model/polydisperse.py (N 1000, lognormal sd/mean 0.05-0.3, phi 0.3 and 0.5)
@@ -99,16 +114,23 @@ const IterationLine& iteration_line(const Case& c) {
   return *fallback;
 }
 
-const StepCost& step_cost(const Case& c) {
-  for (const StepCost& cost : step_costs)
-    if (cost.kind == kind_name(c)) return cost;
-  return step_costs[0];
+// The row of a per-kind table (each table has a row per kind).
+template <typename Row, std::size_t Size>
+const Row& row_of_kind(const Row (&table)[Size], const Case& c) {
+  for (const Row& row : table)
+    if (row.kind == kind_name(c)) return row;
+  return table[0];
 }
+
+bool uses_ssor(const Case& c) { return c.solver.preconditioner == "ssor"; }
 
 double iterations_at(const Case& c, double tolerance) {
   const IterationLine& line = iteration_line(c);
+  const SolverCost& solver = row_of_kind(solver_costs, c);
   const double decades = std::log10(1e-4 / tolerance);
-  const double iterations = (line.a + line.b * volume_fraction(c)) * (1 + tolerance_kappa * decades);
+  const double size_decades = std::log10(std::max<double>(1, static_cast<double>(particle_count(c))) / 1000.0);
+  double iterations = (line.a + line.b * volume_fraction(c)) * (1 + solver.kappa * decades) + solver.growth * size_decades;
+  if (uses_ssor(c)) iterations *= solver.ssor_iterations;
   return std::clamp(iterations, 1.0, static_cast<double>(std::max(1, c.solver.max_iterations)));
 }
 
@@ -148,12 +170,24 @@ double spread_factor(const Case& c) {
   return 1 + cost->o0 + cost->o1 * phi + (cost->s0 + cost->s1 * phi) * (rho * rho * rho - 1);
 }
 
+// The per-particle cost's growth with N (caches) and with a spread of sizes.
+double size_factor(const Case& c) {
+  const double count = std::max<double>(1, static_cast<double>(particle_count(c)));
+  return std::pow(count / 1000.0, row_of_kind(step_costs, c).size_exponent) * spread_factor(c);
+}
+
 // One euler step with `iterations` per solve, microseconds per particle.
 double euler_step_microseconds(const Case& c, double iterations) {
-  const StepCost& cost = step_cost(c);
+  const StepCost& cost = row_of_kind(step_costs, c);
   const double phi = volume_fraction(c);
-  const double size = std::pow(std::max<double>(1, static_cast<double>(particle_count(c))) / 1000.0, size_exponent);
-  return (cost.e0 + cost.e1 * phi + iterations * (cost.i0 + cost.i1 * phi)) * size * spread_factor(c);
+  const double iteration_cost = uses_ssor(c) ? row_of_kind(solver_costs, c).ssor_iteration_cost : 1.0;
+  return (cost.e0 + cost.e1 * phi + iterations * iteration_cost * (cost.i0 + cost.i1 * phi)) * size_factor(c);
+}
+
+// One inertial step, microseconds per particle: no solve, the pair forces straight from the velocities.
+double inertial_step_microseconds(const Case& c) {
+  const IntegratorCost& cost = row_of_kind(integrator_costs, c);
+  return (cost.inertial0 + cost.inertial1 * volume_fraction(c)) * size_factor(c);
 }
 
 struct Length {
@@ -198,11 +232,11 @@ CaseCost estimate_case_cost(const Case& c, bool configuration_cached) {
   const std::int64_t count = particle_count(c);
   double per_particle = 0;
   if (c.run.integrator == "inertial") {
-    per_particle = inertial_factor * euler_step_microseconds(c, iterations_at(c, 1e-4));
+    per_particle = inertial_step_microseconds(c);
   } else {
     cost.iterations_per_solve = estimated_iterations(c);
     per_particle = euler_step_microseconds(c, cost.iterations_per_solve);
-    if (c.run.integrator == "midpoint") per_particle *= midpoint_factor;
+    if (c.run.integrator == "midpoint") per_particle *= row_of_kind(integrator_costs, c).midpoint;
   }
   const double steps = static_cast<double>(cost.steps);
   cost.cpu_seconds = steps * (step_seconds + static_cast<double>(count) * per_particle * 1e-6) +

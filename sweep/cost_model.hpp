@@ -4,10 +4,12 @@
 // against what the finished cases measured (docs/campaigns.md "Cost before it runs").
 //
 // The model (coefficients and their sources in cost_model.cpp, fitted by bench/cost_model/calibrate.py):
-// CG iterations per solve from kind, lubrication model, phi and tolerance; a step's CPU per particle
-// from kind, phi and those iterations (pairs per particle grow with phi); times the solves per step
-// of the integrator (euler 1, midpoint 2, inertial none); times steps and N; plus trajectory and
-// checkpoint frames and building the starting configuration when it is not cached.
+// CG iterations per solve from kind, lubrication model, phi, tolerance, N and preconditioner; a step's
+// CPU per particle from kind, phi and those iterations (pairs per particle grow with phi; an SSOR
+// iteration costs more than a block-Jacobi one); midpoint about twice euler, inertial its own pair-force
+// line (no solve); times steps and N; plus trajectory and checkpoint frames and building the starting
+// configuration when it is not cached. Not modelled: threads (the estimate is one thread's CPU) and
+// solver.block_precision float (within a few % at N <= 8000, bench/README.md).
 #include <cstdint>
 
 #include "engine/case/case.hpp"

@@ -10,28 +10,36 @@ of the stepping loop; never wall time: the machine that measured them was shared
      and extreme ratio estimate / measured, and the sums.
 
 The model (per case; N particles, `steps` of the stepping loop):
-  iterations per solve   it  = (a_kv + b_kv phi) (1 + kappa log10(1e-4 / tolerance)), in [1, max_iterations]
+  iterations per solve   it  = (a_kv + b_kv phi) (1 + kappa_k log10(1e-4 / tolerance)) + g_k log10(N / 1000),
+                               x s_k with solver.preconditioner ssor; in [1, max_iterations]
                                k = kind, v = its lubrication variant (bubbles: model.bubble_squeeze,
-                               spheres: model.lubrication), fitted to solver.iterations_mean
+                               spheres: model.lubrication), fitted to solver.iterations_mean: a, b to the
+                               runs of strain >= STEADY_STRAIN (or KEPT_LINES with --keep-lines); kappa,
+                               g and s to twins (cases equal but for the tolerance, N or preconditioner)
   one euler step, us per particle
-                         t_e = (e0_k + e1_k phi) + it (i0_k + i1_k phi)
+                         t_e = (e0_k + e1_k phi) + it c (i0_k + i1_k phi)
                                (pair pass + assembly + preconditioner, the neighbour rebuilds amortised;
                                then the CG iterations, each a block product over the lubricated
-                               pairs, whose number per particle grows with phi)
-  integrator             euler t_e; midpoint 2 t_e (it evaluates and solves twice per step);
-                         inertial r_inertial t_e(tolerance 1e-4) (no solve: pair forces directly)
-  size                   x (N / 1000)^epsilon (caches: the per-particle cost grows slowly with N)
+                               pairs, whose number per particle grows with phi; c = 1 for block Jacobi,
+                               c_k for one SSOR iteration, from the preconditioner twins)
+  integrator             euler t_e; midpoint m_k t_e (two evaluations and solves, from the integrator
+                         twins); inertial (n0_k + n1_k phi), fitted to the inertial runs (no solve)
+  size                   x (N / 1000)^epsilon_k (caches: the per-particle cost grows slowly with N)
   cpu_seconds            steps (s0 + N t 1e-6) + frames (f0 + f1 N)
                                (s0: the per-step overhead; frames: trajectory and checkpoint writes)
   configuration          built: N (g0 + g1 phi) 1e-6 s; cached or given: N gc 1e-6 s (setup_seconds)
 
-What the databases cannot give comes from elsewhere, named in SOURCES below: kappa (tolerance), the
-midpoint and inertial factors (bench/README.md), the step overhead and the frame cost (`--measure-frames`).
+Twins and inertial runs come from campaigns/cost-calibration.json (120 short cases: kinds, phi, N 1000 to
+27 000, the three integrators, two tolerances, both preconditioners); what no database gives comes from
+SOURCES below (the step overhead and the frame cost, `--measure-frames`; kappa, midpoint and inertial
+where a database set has no twins). Only one-thread runs in double block precision are used.
 
 With --holdout it also refits without each database in turn and prints that database's error
 under the model fitted to the others (what a new campaign of the same kind can expect).
 
-Usage: /usr/bin/python3 bench/cost_model/calibrate.py [DB ...] [--holdout] [--measure-frames FROTH]
+Usage: /usr/bin/python3 bench/cost_model/calibrate.py [DB ...] [--holdout] [--keep-lines]
+           [--iterations-only DB ...] [--measure-frames FROTH]
+  e.g. (2026-12-23): calibrate.py /work/runs/calib/calib.db /work/runs/cost-check.db --keep-lines
   (default DBs: /work/runs/{figure10,reference,ladder,ladder-spheres,elastic,overlapping}.db; a
   database in WAL mode that a sweep is writing is read through its -shm file, so run it where that
   file may be opened, or on a copy: sqlite3 "file:X.db?mode=ro" ".backup /tmp/X.db")
@@ -104,6 +112,8 @@ JOIN cases c USING (case_id) JOIN results r USING (case_id) WHERE c.status = 'do
                 "kind": particles["kind"], "variant": variant(case), "N": particles.get("count") or 0,
                 "phi": particles.get("phi") or 0.0, "integrator": case["run"]["integrator"],
                 "tolerance": case["solver"]["tolerance"], "max_iterations": case["solver"]["max_iterations"],
+                "preconditioner": case["solver"].get("preconditioner", "block_jacobi"),
+                "block_precision": case["solver"].get("block_precision", "double"),
                 "trajectory_every": case["output"].get("trajectory_every", 0),
                 "checkpoint_every": case["output"].get("checkpoint_every", 0),
                 "scene": case.get("scene", "shear"), "threads": result.get("threads", 1),
@@ -116,11 +126,16 @@ JOIN cases c USING (case_id) JOIN results r USING (case_id) WHERE c.status = 'do
     return rows
 
 
+def measurable(row):
+    """One-thread shear runs with a measured cost and no frames."""
+    return (row["scene"] == "shear" and row["threads"] == 1 and row["cpu"] and row["steps"] > 0 and row["N"] > 0
+            and row["trajectory_every"] == 0 and row["checkpoint_every"] == 0 and row["block_precision"] == "double")
+
+
 def fittable(row):
-    """Rows the fit can use: one-thread euler shear runs with a measured cost and no frames."""
-    return (row["scene"] == "shear" and row["integrator"] == "euler" and row["threads"] == 1 and row["cpu"]
-            and row["steps"] > 0 and row["N"] > 0 and row["iterations"] is not None
-            and row["trajectory_every"] == 0 and row["checkpoint_every"] == 0)
+    """Rows the base model is fitted to: euler with block Jacobi (the defaults)."""
+    return (measurable(row) and row["integrator"] == "euler" and row["preconditioner"] == "block_jacobi"
+            and row["iterations"] is not None)
 
 
 def distinct_measurements(rows):
@@ -140,17 +155,99 @@ def relative_least_squares(X, y):
     return np.linalg.lstsq(X * weights[:, None], y * weights, rcond=None)[0]
 
 
-def fit_iterations(rows):
+def decades_below(tolerance):
+    return math.log10(1e-4 / tolerance)
+
+
+def twin_key(row, *varied):
+    """The row's resolved case without the keys at `varied` (dotted paths): rows with equal keys differ only
+    there, so their ratio measures what those keys change."""
+    case = json.loads(json.dumps(row["case"]))
+    for path in varied:
+        *parents, leaf = path.split(".")
+        node = case
+        for name in parents:
+            node = node.get(name, {})
+        node.pop(leaf, None)
+    return json.dumps(case, sort_keys=True)
+
+
+def twins(rows, varied, first, second):
+    """Pairs (a, b) of distinct measurements equal but for `varied`, with first(a) and second(b) true."""
+    by_key = {}
+    for row in rows:
+        by_key.setdefault(twin_key(row, *varied), []).append(row)
+    pairs = []
+    for group in by_key.values():
+        for a in group:
+            for b in group:
+                if a is not b and first(a) and second(b):
+                    pairs.append((a, b))
+    return pairs
+
+
+def fit_kappa(rows):
+    """Per kind: iterations grow by (1 + kappa) per decade of tolerance below 1e-4 (block Jacobi, euler
+    twins at N <= 1000 that differ only in solver.tolerance); SOURCES' kappa where no database has them."""
+    kappa = {}
+    pairs = twins([r for r in rows if r["N"] <= 1000], ["solver.tolerance"], lambda a: a["tolerance"] == 1e-4,
+                  lambda b: b["tolerance"] < 1e-4)
+    for kind in sorted({r["kind"] for r in rows}):
+        samples = [(b["iterations"] / a["iterations"] - 1.0) / decades_below(b["tolerance"])
+                   for a, b in pairs if a["kind"] == kind and a["iterations"] > 0]
+        kappa[kind] = (float(np.median(samples)), len(samples)) if samples else (SOURCES["kappa"], 0)
+    return kappa
+
+
+def size_decades(row):
+    return math.log10(row["N"] / 1000.0)
+
+
+# Iterations grow over the first strain units as the suspension's structure forms (pairs close up), so
+# the lines' levels come from runs long enough to be past that; short runs give only ratios (twins).
+STEADY_STRAIN = 5.0
+
+
+# The lines' levels fitted 2026-12-16 to the 484 steady one-thread euler cases of the Figure 10 study's
+# databases (figure10, reference, ladder, ladder-spheres, elastic, overlapping: N 1000 and 4000, strain
+# 10-20, bubbles mostly with the Figure 10 LJ, which clusters them and adds iterations). Those databases
+# are gone, and the iterations are unchanged bit for bit since (no model_version bump), so --keep-lines
+# keeps them: no database at hand has as many steady runs of the kind users run.
+KEPT_LINES = {
+    ("bubble", "*"): (3.112, 10.19), ("bubble", "exact"): (2.773, 9.004), ("bubble", "published"): (3.434, 14.72),
+    ("sphere", "*"): (4.227, 16.49), ("sphere", "full"): (4.589, 14.5), ("sphere", "published"): (3.882, 18.44),
+}
+
+
+def fit_growth(rows, kappa):
+    """Per kind: iterations added per decade of N above 1000 (block Jacobi euler twins that differ only in
+    particles.count), about the same number at every tolerance: a larger system's worst cluster is worse."""
+    pairs = twins(rows, ["particles.count", "particles.box_lengths"], lambda a: a["N"] == 1000, lambda b: b["N"] > 1000)
+    growth = {}
+    for kind in sorted({r["kind"] for r in rows}):
+        samples = [(b["iterations"] - a["iterations"]) / size_decades(b) for a, b in pairs if a["kind"] == kind]
+        growth[kind] = (float(np.median(samples)), len(samples)) if samples else (0.0, 0)
+    return growth
+
+
+def fit_iterations(rows, kappa, growth):
+    """it = (a + b phi) (1 + kappa decades below 1e-4) + g log10(N / 1000): a and b per (kind, variant),
+    fitted to the runs of at least STEADY_STRAIN."""
+    steady = [r for r in rows if r["case"]["run"]["strain"] >= STEADY_STRAIN] or rows
+
+    def at_1e4(r):
+        return ((r["iterations"] - growth[r["kind"]][0] * size_decades(r)) /
+                (1.0 + kappa[r["kind"]][0] * decades_below(r["tolerance"])))
     lines = {}
-    for key in sorted({(r["kind"], r["variant"]) for r in rows}):
-        chosen = [r for r in rows if (r["kind"], r["variant"]) == key]
+    for key in sorted({(r["kind"], r["variant"]) for r in steady}):
+        chosen = [r for r in steady if (r["kind"], r["variant"]) == key]
         X = np.array([[1.0, r["phi"]] for r in chosen])
-        lines[key] = relative_least_squares(X, np.array([r["iterations"] for r in chosen]))
-    for kind in sorted({r["kind"] for r in rows}):  # the fallback for a variant without data
-        chosen = [r for r in rows if r["kind"] == kind]
+        lines[key] = relative_least_squares(X, np.array([at_1e4(r) for r in chosen]))
+    for kind in sorted({r["kind"] for r in steady}):  # the fallback for a variant without data
+        chosen = [r for r in steady if r["kind"] == kind]
         X = np.array([[1.0, r["phi"]] for r in chosen])
-        lines[(kind, "*")] = relative_least_squares(X, np.array([r["iterations"] for r in chosen]))
-    return lines
+        lines[(kind, "*")] = relative_least_squares(X, np.array([at_1e4(r) for r in chosen]))
+    return lines, len(steady)
 
 
 def step_features(phi, iterations):
@@ -163,29 +260,36 @@ def loop_per_particle_step(row):
 
 
 def fit_step_cost(rows, epsilon):
+    """epsilon: the size exponent per kind."""
     """Per kind: (e0, e1, i0, i1) of the euler step, us per particle, with the measured iterations."""
     step = {}
     for kind in sorted({r["kind"] for r in rows}):
         chosen = [r for r in rows if r["kind"] == kind]
         X = np.array([step_features(r["phi"], r["iterations"]) for r in chosen])
-        y = np.array([loop_per_particle_step(r) / (r["N"] / 1000.0) ** epsilon for r in chosen])
+        y = np.array([loop_per_particle_step(r) / (r["N"] / 1000.0) ** epsilon[kind] for r in chosen])
         step[kind] = relative_least_squares(X, y)
     return step
 
 
 def fit_epsilon(rows):
-    """The size exponent minimising the spread of log(estimate / measured) (a scan: one parameter)."""
-    def spread(epsilon):
-        step = fit_step_cost(rows, epsilon)
-        logs = [math.log(per_particle_step(step, r["kind"], r["phi"], r["iterations"], r["N"], epsilon) /
-                         loop_per_particle_step(r)) for r in rows]
-        return float(np.mean(np.square(logs)))
-    grid = np.linspace(0.0, 0.3, 31)
-    return float(min(grid, key=spread)), len({r["N"] for r in rows})
+    """Per kind, the size exponent minimising the spread of log(estimate / measured) (a scan: one
+    parameter each; a sphere's 6x6 blocks leave the caches at smaller N than a bubble's 3x3)."""
+    epsilon = {}
+    for kind in sorted({r["kind"] for r in rows}):
+        chosen = [r for r in rows if r["kind"] == kind]
+
+        def spread(value):
+            trial = {kind: value}
+            step = fit_step_cost(chosen, trial)
+            logs = [math.log(per_particle_step(step, kind, r["phi"], r["iterations"], r["N"], trial) /
+                             loop_per_particle_step(r)) for r in chosen]
+            return float(np.mean(np.square(logs)))
+        epsilon[kind] = float(min(np.linspace(0.0, 0.3, 31), key=spread))
+    return epsilon, len({r["N"] for r in rows})
 
 
 def per_particle_step(step, kind, phi, iterations, count, epsilon):
-    return float(np.dot(step[kind], step_features(phi, iterations))) * (count / 1000.0) ** epsilon
+    return float(np.dot(step[kind], step_features(phi, iterations))) * (count / 1000.0) ** epsilon[kind]
 
 
 def fit_setup(rows):
@@ -200,27 +304,89 @@ def fit_setup(rows):
     return g, gc, len(built), len(cached)
 
 
-class Model:
-    def __init__(self, iteration_lines, step, epsilon, setup, setup_cached):
-        self.lines, self.step, self.epsilon = iteration_lines, step, epsilon
-        self.setup, self.setup_cached = setup, setup_cached
+def fit_midpoint(rows, model):
+    """Per kind: midpoint / euler CPU per step, over twins that differ only in run.integrator."""
+    pairs = twins(rows, ["run.integrator"], lambda a: a["integrator"] == "euler", lambda b: b["integrator"] == "midpoint")
+    factors = {}
+    for kind in sorted(model.step):
+        samples = [loop_per_particle_step(b) / loop_per_particle_step(a) for a, b in pairs if a["kind"] == kind]
+        factors[kind] = (float(np.median(samples)), len(samples)) if samples else (SOURCES["midpoint_factor"], 0)
+    return factors
 
-    def iterations(self, kind, variant_name, phi, tolerance, max_iterations):
+
+def fit_ssor(rows, model):
+    """Per kind, over euler twins that differ only in solver.preconditioner: SSOR's iterations as a fraction
+    of block Jacobi's, and the cost of one SSOR iteration in block-Jacobi iterations (the rest of the
+    step, e0 + e1 phi, taken as block Jacobi's)."""
+    pairs = twins(rows, ["solver.preconditioner"], lambda a: a["preconditioner"] == "block_jacobi",
+                  lambda b: b["preconditioner"] == "ssor")
+    pairs = [(a, b) for a, b in pairs if a["integrator"] == "euler" and a["iterations"] and b["iterations"]]
+    out = {}
+    for kind in sorted(model.step):
+        chosen = [(a, b) for a, b in pairs if a["kind"] == kind]
+        if not chosen:
+            out[kind] = (1.0, 1.0, 0)
+            continue
+        e0, e1, i0, i1 = model.step[kind]
+        iteration_ratio = float(np.median([b["iterations"] / a["iterations"] for a, b in chosen]))
+        costs = []
+        for _, b in chosen:
+            per_step = loop_per_particle_step(b) / (b["N"] / 1000.0) ** model.epsilon[kind]
+            costs.append((per_step - (e0 + e1 * b["phi"])) / (b["iterations"] * (i0 + i1 * b["phi"])))
+        out[kind] = (iteration_ratio, float(np.median(costs)), len(chosen))
+    return out
+
+
+def fit_inertial(rows, epsilon):
+    """Per kind: the inertial step, us per particle = c0 + c1 phi (no solve: pair forces only)."""
+    out = {}
+    for kind in sorted({r["kind"] for r in rows}):
+        chosen = [r for r in rows if r["kind"] == kind and r["integrator"] == "inertial"]
+        if len(chosen) < 2:
+            continue
+        X = np.array([[1.0, r["phi"]] for r in chosen])
+        y = np.array([loop_per_particle_step(r) / (r["N"] / 1000.0) ** epsilon[kind] for r in chosen])
+        out[kind] = (relative_least_squares(X, y), len(chosen))
+    return out
+
+
+class Model:
+    def __init__(self, iteration_lines, kappa, step, epsilon, setup, setup_cached):
+        self.lines, self.kappa, self.step, self.epsilon = iteration_lines, kappa, step, epsilon
+        self.setup, self.setup_cached = setup, setup_cached
+        self.midpoint, self.ssor, self.inertial, self.growth = {}, {}, {}, {}
+
+    def iterations(self, kind, variant_name, phi, tolerance, max_iterations, count, preconditioner="block_jacobi"):
         a, b = self.lines.get((kind, variant_name), self.lines[(kind, "*")])
-        decades = math.log10(1e-4 / tolerance)
-        return min(max(1.0, (a + b * phi) * (1.0 + SOURCES["kappa"] * decades)), float(max_iterations))
+        kappa = self.kappa.get(kind, (SOURCES["kappa"], 0))[0]
+        iterations = ((a + b * phi) * (1.0 + kappa * decades_below(tolerance)) +
+                      self.growth.get(kind, (0.0, 0))[0] * math.log10(max(count, 1) / 1000.0))
+        if preconditioner == "ssor":
+            iterations *= self.ssor.get(kind, (1.0, 1.0, 0))[0]
+        return min(max(1.0, iterations), float(max_iterations))
+
+    def euler_step(self, kind, phi, iterations, count, preconditioner):
+        e0, e1, i0, i1 = self.step[kind]
+        iteration_cost = self.ssor.get(kind, (1.0, 1.0, 0))[1] if preconditioner == "ssor" else 1.0
+        return (e0 + e1 * phi + iterations * iteration_cost * (i0 + i1 * phi)) * (count / 1000.0) ** self.epsilon[kind]
 
     def cpu_seconds(self, row):
         """What the model predicts for a case before it runs (no measured quantity used)."""
         kind, phi, count = row["kind"], row["phi"], row["N"]
-        iterations = self.iterations(kind, row["variant"], phi, row["tolerance"], row["max_iterations"])
+        preconditioner = row.get("preconditioner", "block_jacobi")
         if row["integrator"] == "inertial":
-            at_1e4 = self.iterations(kind, row["variant"], phi, 1e-4, row["max_iterations"])
-            t = SOURCES["inertial_factor"] * per_particle_step(self.step, kind, phi, at_1e4, count, self.epsilon)
+            if kind in self.inertial:
+                c0, c1 = self.inertial[kind][0]
+                t = (c0 + c1 * phi) * (count / 1000.0) ** self.epsilon[kind]
+            else:
+                at_1e4 = self.iterations(kind, row["variant"], phi, 1e-4, row["max_iterations"], count)
+                t = SOURCES["inertial_factor"] * self.euler_step(kind, phi, at_1e4, count, "block_jacobi")
         else:
-            t = per_particle_step(self.step, kind, phi, iterations, count, self.epsilon)
+            iterations = self.iterations(kind, row["variant"], phi, row["tolerance"], row["max_iterations"], count,
+                                         preconditioner)
+            t = self.euler_step(kind, phi, iterations, count, preconditioner)
             if row["integrator"] == "midpoint":
-                t *= SOURCES["midpoint_factor"]
+                t *= self.midpoint.get(kind, (SOURCES["midpoint_factor"], 0))[0]
         steps = row["planned_steps"]
         frames = sum(steps // every for every in (row["trajectory_every"], row["checkpoint_every"]) if every > 0)
         frame = SOURCES["frame_seconds"] + SOURCES["frame_seconds_per_particle"] * count
@@ -232,13 +398,14 @@ def planned_steps(case):
     return int(round(run["strain"] / (flow["shear_rate"] * run["dt"])))
 
 
-def error_table(model, rows, title="Error of the estimate (model's iterations, not the measured ones), per campaign:"):
+def error_table(model, rows, title="Error of the estimate (model's iterations, not the measured ones), per campaign:",
+                group=lambda r: (r["db"], r["campaign"])):
     print("\n" + title)
-    print("| database | campaign | cases | median est/measured | lowest | highest | sum est / sum measured |")
+    print("| group | | cases | median est/measured | lowest | highest | sum est / sum measured |")
     print("|---|---|---|---|---|---|---|")
     groups = {}
     for r in rows:
-        groups.setdefault((r["db"], r["campaign"]), []).append(r)
+        groups.setdefault(group(r), []).append(r)
     everything = []
     for (db, campaign), chosen in groups.items():
         chosen = [r for r in chosen if r["cpu"] and r["scene"] == "shear"]
@@ -280,14 +447,20 @@ def print_cpp_table(model, fitted_rows, databases):
     for (kind, name), (a, b) in sorted(model.lines.items()):
         print('    {"%s", "%s", %.4g, %.4g},' % (kind, name, a, b))
     print("};")
-    print("constexpr StepCost step_costs[] = {  // us per particle-step: e0 + e1 phi + it (i0 + i1 phi)")
+    print("constexpr StepCost step_costs[] = {  // us per particle-step: (e0 + e1 phi + it (i0 + i1 phi)) (N/1000)^size")
     for kind, (e0, e1, i0, i1) in sorted(model.step.items()):
-        print('    {"%s", %.4g, %.4g, %.4g, %.4g},' % (kind, e0, e1, i0, i1))
+        print('    {"%s", %.4g, %.4g, %.4g, %.4g, %.3g},' % (kind, e0, e1, i0, i1, model.epsilon[kind]))
     print("};")
-    print("constexpr double size_exponent = %.3g;" % model.epsilon)
-    print("constexpr double tolerance_kappa = %.4g;" % SOURCES["kappa"])
-    print("constexpr double midpoint_factor = %.4g;" % SOURCES["midpoint_factor"])
-    print("constexpr double inertial_factor = %.4g;" % SOURCES["inertial_factor"])
+    print("constexpr SolverCost solver_costs[] = {  // kappa, g, ssor iterations / block Jacobi's, one ssor iteration's cost")
+    for kind in sorted(model.step):
+        ratio, cost, _ = model.ssor.get(kind, (1.0, 1.0, 0))
+        print('    {"%s", %.4g, %.4g, %.4g, %.4g},' % (kind, model.kappa[kind][0], model.growth.get(kind, (0.0, 0))[0], ratio, cost))
+    print("};")
+    print("constexpr IntegratorCost integrator_costs[] = {  // midpoint / euler; inertial us per particle c0 + c1 phi")
+    for kind in sorted(model.step):
+        c0, c1 = model.inertial[kind][0] if kind in model.inertial else (float("nan"), float("nan"))
+        print('    {"%s", %.4g, %.4g, %.4g},' % (kind, model.midpoint[kind][0], c0, c1))
+    print("};")
     print("constexpr double step_seconds = %.3g;" % SOURCES["step_seconds"])
     print("constexpr double frame_seconds = %.3g, frame_seconds_per_particle = %.3g;" % (
         SOURCES["frame_seconds"], SOURCES["frame_seconds_per_particle"]))
@@ -323,23 +496,38 @@ def measure_frames(froth):
             name, s1 - slope * n1, slope, n1, s1, n2, s2))
 
 
-def fit_model(fitted, verbose):
-    """The model fitted to `fitted`; with `verbose`, each part's fit and its in-sample error."""
-    lines = fit_iterations(fitted)
+def fit_model(fitted, measured, verbose, iteration_rows=(), keep_lines=False):
+    """The model: its base (euler, block Jacobi) fitted to `fitted`, the integrators and SSOR to the twins
+    and inertial runs among `measured`; with `verbose`, each part's fit and its in-sample error."""
+    kappa = fit_kappa(fitted)
+    growth = fit_growth(fitted, kappa)
+    lines, steady_count = fit_iterations(list(fitted) + list(iteration_rows), kappa, growth)
+    if keep_lines:
+        lines = {key: np.array(value) for key, value in KEPT_LINES.items()}
     epsilon, sizes = fit_epsilon(fitted)
     step = fit_step_cost(fitted, epsilon)
     setup, setup_cached, built, cached = fit_setup(fitted)
-    model = Model(lines, step, epsilon, setup, setup_cached)
+    model = Model(lines, kappa, step, epsilon, setup, setup_cached)
+    model.growth = growth
+    model.midpoint = fit_midpoint(measured, model)
+    model.ssor = fit_ssor(measured, model)
+    model.inertial = fit_inertial(measured, epsilon)
     if not verbose:
         return model
-    print("\nIterations per solve at tolerance 1e-4, it = a + b phi (fitted to solver.iterations_mean):")
+    print("\nIterations per solve, it = (a + b phi) (1 + kappa log10(1e-4 / tolerance)) (fitted to solver.iterations_mean):")
+    for kind, (value, count) in sorted(kappa.items()):
+        print("  %-8s kappa %.3f (%s), g %.3f (%d size twins)" % (
+            kind, value, "%d tolerance twins" % count if count else "SOURCES: no twins", growth[kind][0], growth[kind][1]))
+    print("  lines a + b phi %s" % ("kept (KEPT_LINES, --keep-lines)" if keep_lines else
+                                    "fitted to the %d runs of strain >= %g" % (steady_count, STEADY_STRAIN)))
     for key, (a, b) in sorted(lines.items()):
         chosen = [r for r in fitted if (r["kind"], r["variant"]) == key or (key[1] == "*" and r["kind"] == key[0])]
-        ratios = np.array([(a + b * r["phi"]) / r["iterations"] for r in chosen])
+        ratios = np.array([model.iterations(r["kind"], key[1], r["phi"], r["tolerance"], 10**9, r["N"]) / r["iterations"]
+                           for r in chosen])
         print("  %-8s %-10s a %.3f b %.3f  (%d cases; est/measured median %.2f, range %.2f-%.2f)" % (
             key[0], key[1], a, b, len(chosen), np.median(ratios), ratios.min(), ratios.max()))
-    print("\nEuler step, us per particle-step = (e0 + e1 phi + it (i0 + i1 phi)) (N/1000)^%.2f "
-          "(epsilon scanned over %d particle counts):" % (epsilon, sizes))
+    print("\nEuler step, us per particle-step = (e0 + e1 phi + it (i0 + i1 phi)) (N/1000)^epsilon, epsilon %s "
+          "(scanned over %d particle counts):" % (", ".join("%s %.2f" % item for item in sorted(epsilon.items())), sizes))
     for kind, coefficients in sorted(step.items()):
         chosen = [r for r in fitted if r["kind"] == kind]
         ratios = np.array([(SOURCES["step_seconds"] + per_particle_step(step, kind, r["phi"], r["iterations"], r["N"],
@@ -350,6 +538,17 @@ def fit_model(fitted, verbose):
                                                                              ratios.min(), ratios.max())))
         if min(coefficients) < 0:
             print("  warning: a negative coefficient for %s: the data cannot separate the terms" % kind)
+    print("\nIntegrators and preconditioner (twins: cases equal but for that key):")
+    for kind in sorted(step):
+        factor, count = model.midpoint.get(kind, (SOURCES["midpoint_factor"], 0))
+        print("  %-8s midpoint / euler %.3f (%s)" % (kind, factor, "%d twins" % count if count else "SOURCES"))
+        ratio, cost, count = model.ssor.get(kind, (1.0, 1.0, 0))
+        print("  %-8s ssor: iterations x %.3f, one iteration x %.3f block Jacobi's (%d twins)" % (kind, ratio, cost, count))
+        if kind in model.inertial:
+            (c0, c1), count = model.inertial[kind]
+            print("  %-8s inertial step %.4f + %.4f phi us per particle (%d cases)" % (kind, c0, c1, count))
+        else:
+            print("  %-8s inertial: SOURCES' %.2f x euler at 1e-4 (no inertial cases)" % (kind, SOURCES["inertial_factor"]))
     print("\nConfiguration: built %.2f + %.2f phi us per particle (%d quiet builds), cached %.2f us per particle "
           "(%d quiet reads)" % (setup[0], setup[1], built, setup_cached, cached))
     return model
@@ -359,6 +558,12 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("databases", nargs="*", default=DEFAULT_DBS)
     parser.add_argument("--holdout", action="store_true", help="also each database under a fit without it")
+    parser.add_argument("--keep-lines", action="store_true",
+                        help="keep the iteration lines' levels a + b phi of KEPT_LINES instead of fitting them")
+    parser.add_argument("--iterations-only", nargs="*", default=[], metavar="DB",
+                        help="databases whose iteration counts are used (the lines' levels) but not their CPU times: "
+                             "run by an older engine whose results are bit for bit today's, so the same iterations, "
+                             "but whose speed was not")
     parser.add_argument("--measure-frames", metavar="FROTH",
                         help="measure the per-step overhead and the frame cost with this froth (seconds)")
     args = parser.parse_args()
@@ -368,6 +573,7 @@ def main():
     rows = load(args.databases)
     for row in rows:
         row["planned_steps"] = planned_steps(row["case"]) if row["scene"] == "shear" else row["steps"]
+    iteration_rows = [r for r in load(args.iterations_only) if fittable(r)]
     fitted = distinct_measurements([r for r in rows if fittable(r)])
     if not fitted:
         sys.exit("no done one-thread euler shear cases in " + ", ".join(args.databases))
@@ -375,15 +581,20 @@ def main():
     print("%d done cases in %d databases; %d distinct measurements fitted, %d rows not fittable "
           "(other integrator, scene, threads or frames)" % (len(rows), len(args.databases), len(fitted), skipped))
 
-    model = fit_model(fitted, verbose=True)
+    measured = distinct_measurements([r for r in rows if measurable(r)])
+    model = fit_model(fitted, measured, verbose=True, iteration_rows=iteration_rows, keep_lines=args.keep_lines)
     error_table(model, rows)
+    error_table(model, measured, "Error of the estimate, per integrator and preconditioner (one-thread runs):",
+                group=lambda r: (r["integrator"], r["preconditioner"]))
     if args.holdout:
         held_out = []
         for path in args.databases:
             name = os.path.basename(path)
             others = distinct_measurements([r for r in rows if fittable(r) and r["db"] != name])
+            others_measured = distinct_measurements([r for r in rows if measurable(r) and r["db"] != name])
             if others:
-                model_without = fit_model(others, verbose=False)
+                model_without = fit_model(others, others_measured, verbose=False, iteration_rows=iteration_rows,
+                                          keep_lines=args.keep_lines)
                 held_out.extend((model_without, r) for r in rows if r["db"] == name and r["kind"] in model_without.step)
         holdout_table(held_out)
     print_cpp_table(model, fitted, [os.path.basename(p) for p in args.databases])

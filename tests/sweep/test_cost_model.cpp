@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+#include <string>
 
 #include "engine/scenes/memory_estimate.hpp"
 #include "sweep/cost_report.hpp"
@@ -39,10 +41,14 @@ TEST(CostModel, DoublingTheParticlesAboutDoublesTheCost) {
     const double one = cost_of(shear_case(kind, 0.3, 1000)).cpu_seconds;
     const double two = cost_of(shear_case(kind, 0.3, 2000)).cpu_seconds;
     const double eight = cost_of(shear_case(kind, 0.3, 8000)).cpu_seconds;
-    // Linear with a slow cache term (bench/README.md: exponent 1.02-1.16 from 1000 to 64000).
+    // Linear with a slow cache term for spheres (bench/README.md: exponent 1.02-1.16 from 1000 to
+    // 64000). A bubble's cost per particle-step is flat from N 1000 to 27 000 (the calibration's size
+    // twins at phi 0.1 / 0.3 / 0.5, tolerance 1e-4: 0.243 / 0.523 / 0.867 us at N 1000, 0.244 / 0.514 /
+    // 0.871 at 8000), so the fixed per-step overhead leaves its exponent a hair under 1.
+    const double lowest_exponent = std::string(kind) == "bubble" ? 0.97 : 1.0;
     EXPECT_GT(two / one, 1.95) << kind;
     EXPECT_LT(two / one, 2.3) << kind;
-    EXPECT_GT(std::log(eight / one) / std::log(8.0), 1.0) << kind;
+    EXPECT_GT(std::log(eight / one) / std::log(8.0), lowest_exponent) << kind;
     EXPECT_LT(std::log(eight / one) / std::log(8.0), 1.2) << kind;
   }
 }
@@ -89,16 +95,27 @@ TEST(CostModel, ASizeSpreadCostsWhatTheBenchMeasured) {
   EXPECT_GT(cost_of(mix).cpu_seconds, cost_of(shear_case("bubble", 0.3)).cpu_seconds);
 }
 
-TEST(CostModel, MidpointCostsTwoEulerStepsAndInertialAFractionOfOne) {
+TEST(CostModel, MidpointCostsAboutTwoEulerStepsAndInertialOnlyThePairForces) {
+  std::map<std::string, double> inertial_over_euler;
   for (const char* kind : {"bubble", "sphere"}) {
     const double euler = cost_of(shear_case(kind)).cpu_seconds;
     const double midpoint = cost_of(with(shear_case(kind), "run", "integrator", "midpoint")).cpu_seconds;
     const double inertial = cost_of(with(shear_case(kind), "run", "integrator", "inertial")).cpu_seconds;
-    EXPECT_NEAR(midpoint / euler, 2.0, 0.05) << kind;  // two evaluations and solves per step
-    EXPECT_GT(inertial / euler, 0.15) << kind;          // no solve (bench/README.md: 0.26 x euler)
-    EXPECT_LT(inertial / euler, 0.4) << kind;
+    // Two evaluations and solves per step, the second warm-started by the first: the calibration's
+    // twins measured 1.88 (bubbles) and 1.91 (spheres), the second session's bench 1.65-2.26.
+    EXPECT_GT(midpoint / euler, 1.7) << kind;
+    EXPECT_LT(midpoint / euler, 2.1) << kind;
     EXPECT_EQ(cost_of(with(shear_case(kind), "run", "integrator", "inertial")).iterations_per_solve, 0) << kind;
+    EXPECT_NEAR(cost_of(with(with(shear_case(kind), "run", "integrator", "inertial"), "solver", "tolerance", 1e-8)).cpu_seconds,
+                inertial, 1e-12) << kind;  // no solve: the tolerance costs nothing
+    inertial_over_euler[kind] = inertial / euler;
   }
+  // Spheres: no solve, so a fraction of the euler step (speed.py, same run: 0.194 / 0.751 ms = 0.26).
+  EXPECT_GT(inertial_over_euler["sphere"], 0.15);
+  EXPECT_LT(inertial_over_euler["sphere"], 0.35);
+  // Bubbles: the euler step is mostly the direct-force pair pass, which the inertial step keeps.
+  EXPECT_GT(inertial_over_euler["bubble"], inertial_over_euler["sphere"]);
+  EXPECT_LT(inertial_over_euler["bubble"], 1.0);
 }
 
 TEST(CostModel, CostIsLinearInTheStepsTheStrainAndTimeStepGive) {
@@ -113,15 +130,50 @@ TEST(CostModel, CostIsLinearInTheStepsTheStrainAndTimeStepGive) {
 }
 
 TEST(CostModel, TighterToleranceMeansMoreIterationsAndMoreCost) {
-  for (const char* kind : {"bubble", "sphere"}) {
-    const CaseCost loose = cost_of(shear_case(kind));
-    const CaseCost tight = cost_of(with(shear_case(kind), "solver", "tolerance", 1e-6));
-    // About 9 -> 19 iterations per solve from 1e-4 to 1e-6 (issue 18's profile).
-    EXPECT_NEAR(tight.iterations_per_solve / loose.iterations_per_solve, 19.0 / 9.0, 0.01) << kind;
+  // Iterations per solve at 1e-6 over those at 1e-4, N 1000, euler, block Jacobi, measured apart from
+  // the calibration (bench/README.md "Solver levers"): bubbles phi 0.5 7.20 -> 13.42, spheres phi 0.3
+  // 8.18 -> 19.02.
+  const std::map<std::string, std::pair<double, double>> measured = {{"bubble", {0.5, 13.42 / 7.20}},
+                                                                     {"sphere", {0.3, 19.02 / 8.18}}};
+  for (const auto& [kind, point] : measured) {
+    const CaseCost loose = cost_of(shear_case(kind, point.first));
+    const CaseCost tight = cost_of(with(shear_case(kind, point.first), "solver", "tolerance", 1e-6));
+    EXPECT_NEAR(tight.iterations_per_solve / loose.iterations_per_solve, point.second, 0.12 * point.second) << kind;
     EXPECT_GT(tight.cpu_seconds, loose.cpu_seconds * 1.1) << kind;
     const CaseCost capped = cost_of(with(with(shear_case(kind), "solver", "tolerance", 1e-12), "solver", "max_iterations", 5));
     EXPECT_EQ(capped.iterations_per_solve, 5) << kind;  // never more than the solver may take
   }
+}
+
+TEST(CostModel, SsorHalvesTheIterationsButNotTheStep) {
+  // bench/README.md "Solver levers" (N 1000 and 8000, measured apart from the calibration): SSOR takes
+  // 2.0-2.3x fewer iterations; one of its iterations costs more (serial sweeps), so a step at 1e-6 is
+  // 0.88-0.95 of block Jacobi's, and about even at 1e-4.
+  for (const char* kind : {"bubble", "sphere"}) {
+    for (const double phi : {0.3, 0.5}) {
+      const Json plain = with(shear_case(kind, phi), "solver", "tolerance", 1e-6);
+      const CaseCost jacobi = cost_of(plain);
+      const CaseCost ssor = cost_of(with(plain, "solver", "preconditioner", "ssor"));
+      EXPECT_GT(ssor.iterations_per_solve / jacobi.iterations_per_solve, 1 / 2.3 - 0.03) << kind << phi;
+      EXPECT_LT(ssor.iterations_per_solve / jacobi.iterations_per_solve, 1 / 2.0 + 0.03) << kind << phi;
+      EXPECT_GT(ssor.cpu_seconds / jacobi.cpu_seconds, 0.8) << kind << phi;
+      EXPECT_LT(ssor.cpu_seconds / jacobi.cpu_seconds, 1.05) << kind << phi;
+    }
+  }
+}
+
+TEST(CostModel, LargerSystemsTakeMoreIterations) {
+  // The calibration's size twins (N 1000 -> 8000, tolerance 1e-4, block Jacobi, strain 1): bubbles
+  // +0.47 to +1.32 iterations per solve, spheres +1.26 to +2.03; the worst cluster of a larger system is
+  // worse.
+  const auto iterations = [](const std::string& kind, int count) {
+    return froth::sweep::estimated_iterations(froth::load_case(shear_case(kind, 0.3, count)));
+  };
+  EXPECT_GT(iterations("bubble", 8000) - iterations("bubble", 1000), 0.4);
+  EXPECT_LT(iterations("bubble", 8000) - iterations("bubble", 1000), 1.4);
+  EXPECT_GT(iterations("sphere", 8000) - iterations("sphere", 1000), 1.2);
+  EXPECT_LT(iterations("sphere", 8000) - iterations("sphere", 1000), 2.1);
+  EXPECT_GE(iterations("sphere", 2), 1.0);  // a two-body scene: never below one iteration
 }
 
 TEST(CostModel, IterationsFollowTheMeasuredLinesOfTheCampaigns) {

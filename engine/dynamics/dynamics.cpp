@@ -632,14 +632,33 @@ class DynamicsImpl final : public Dynamics::Impl {
     return runs_parallel(static_cast<int>(state_.positions.size()));
   }
 
-  // Pair k's self blocks into the diagonal and its drive into the load. Called in pair order: the
+  // Adds a pair's pieces where they belong: its self pieces into the two diagonal blocks, its drive
+  // into the load, its coupling into the block the matrix stores. Each entry gets one addition per
+  // pair, so the sums are those of adding whole blocks.
+  struct InPlaceSink {
+    using Block = Eigen::Matrix<double, Dof, Dof>;
+    Block& diagonal_1;
+    Block& diagonal_2;
+    Eigen::VectorBlock<Vector, Dof> load_1, load_2;
+    Block coupling_block;
+    void self(int body, int row, int col, const Mat3& piece) {
+      (body == 0 ? diagonal_1 : diagonal_2).template block<3, 3>(3 * row, 3 * col) += piece;
+    }
+    void coupling(int row, int col, const Mat3& piece) { coupling_block.template block<3, 3>(3 * row, 3 * col) = piece; }
+    void drive(const Eigen::Matrix<double, 2 * Dof, 1>& drive) {
+      load_1 += drive.template head<Dof>();
+      load_2 += drive.template tail<Dof>();
+    }
+  };
+
+  // Pair k's resistance into the matrix and its drive into the load. Called in pair order: the
   // diagonal and load sums have a fixed order.
-  void add_pair_resistance(int k, const PairResistanceBlocks<Dof>& block, Vector& load) {
+  void add_pair_resistance_in_place(int k, Vector& load) {
     const LubricatedPair& pair = lubricated_[k];
-    matrix_.diagonal(pair.i) += block.self_1;
-    matrix_.diagonal(pair.j) += block.self_2;
-    load.template segment<Dof>(Dof * pair.i) += block.drive.template head<Dof>();
-    load.template segment<Dof>(Dof * pair.j) += block.drive.template tail<Dof>();
+    InPlaceSink sink{matrix_.diagonal(pair.i), matrix_.diagonal(pair.j), load.template segment<Dof>(Dof * pair.i),
+                     load.template segment<Dof>(Dof * pair.j), typename InPlaceSink::Block()};
+    visit_pair_resistance<Dof>(coefficients_of(pair), pair.r / pair.distance, strain_rate_, sink);
+    matrix_.set_pair_block(k, sink.coupling_block);
   }
 
   // add_pair_resistance for all pairs at once, each row gathering its own sums (in the same order).
@@ -674,11 +693,7 @@ class DynamicsImpl final : public Dynamics::Impl {
       }
       gather_pair_resistance(load);
     } else {
-      for (int k = 0; k < count; ++k) {
-        const PairResistanceBlocks<Dof> block = resistance_of(lubricated_[k]);
-        matrix_.set_pair_block(k, block.coupling);
-        add_pair_resistance(k, block, load);
-      }
+      for (int k = 0; k < count; ++k) add_pair_resistance_in_place(k, load);
     }
     for (int i = 0; i < n; ++i) {
       auto& block = matrix_.diagonal(i);

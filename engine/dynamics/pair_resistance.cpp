@@ -1,66 +1,29 @@
-// Closed form of the pair's Rayleigh function D = 1/2 sum_k c_k |B_k X' + d_k|^2 (physics.md 4) in
-// 3x3 blocks, with N = n n^T, P = I - N and S the cross-product matrix of n (S v = n x v). Facts
-// used: P S = S P = S, S^T S = P, and W x n = -S W. Levers l_1, l_2 (equal at equal radii) with
-// 2 l = l_1 + l_2:
-//   squeeze  B = [ n^T,  0,      -n^T,  0      ]   d = -2 l (n.E n)
-//   slide    B = [ P,   -l_1 S,  -P,   -l_2 S  ]   d = -2 l P E n
-//   pump     B = [ 0,    P,     0,   -P   ]   d = 0
-//   twist    B = [ 0,    n^T,   0,   -n^T ]   d = 0
-// matrix = sum c_k B_k^T B_k, drive = -sum c_k B_k^T d_k.
+// Builds the pair blocks from the pieces of visit_pair_resistance (pair_resistance.hpp, which derives
+// them), and the pair force of the explicit integrator straight from the Rayleigh form.
 #include "engine/dynamics/pair_resistance.hpp"
-
-#include <Eigen/Geometry>
 
 namespace froth {
 namespace {
 
-Mat3 cross_matrix(const Vec3& n) {
-  Mat3 s;
-  s << 0.0, -n.z(), n.y(),  //
-      n.z(), 0.0, -n.x(),   //
-      -n.y(), n.x(), 0.0;
-  return s;
-}
+// Collects visit_pair_resistance's pieces into the three blocks and the drive.
+template <int Dof>
+struct BlocksSink {
+  PairResistanceBlocks<Dof>& out;
+  void self(int body, int row, int col, const Mat3& piece) {
+    (body == 0 ? out.self_1 : out.self_2).template block<3, 3>(3 * row, 3 * col) = piece;
+  }
+  void coupling(int row, int col, const Mat3& piece) { out.coupling.template block<3, 3>(3 * row, 3 * col) = piece; }
+  void drive(const Eigen::Matrix<double, 2 * Dof, 1>& drive) { out.drive = drive; }
+};
 
 }  // namespace
 
 template <int Dof>
 PairResistanceBlocks<Dof> pair_resistance_blocks(const LubricationCoefficients& c, const Vec3& n,
                                                  const Mat3& strain_rate) {
-  static_assert(Dof == 3 || Dof == 6, "pair_resistance: Dof is 3 (bubbles) or 6 (spheres)");
   PairResistanceBlocks<Dof> out;
-  const double l = c.lever;
-  const Mat3 N = n * n.transpose();
-  const Vec3 En = strain_rate * n;
-  // Generalised force on particle 1 from the squeeze drive; particle 2 gets the opposite.
-  const Vec3 squeeze_drive = (2.0 * l * c.squeeze * n.dot(En)) * n;
-
-  if constexpr (Dof == 3) {
-    out.self_1 = c.squeeze * N;
-    out.self_2 = out.self_1;
-    out.coupling = -out.self_1;
-    out.drive << squeeze_drive, -squeeze_drive;
-  } else {
-    const Mat3 P = Mat3::Identity() - N;
-    const Mat3 S = cross_matrix(n);
-    const double l_1 = c.lever_1(), l_2 = c.lever_2();
-    const Mat3 UU = c.squeeze * N + c.slide * P;        // U1U1 = U2U2 = UU, U1U2 = -UU
-    const Mat3 UW_1 = (-c.slide * l_1) * S;             // U1W1 = UW_1, U2W1 = -UW_1
-    const Mat3 UW_2 = (-c.slide * l_2) * S;             // U1W2 = UW_2, U2W2 = -UW_2
-    const Mat3 WW_relative = c.pump * P + c.twist * N;  // pump and twist act on W1 - W2
-    // The slide acts on l_1 W1 + l_2 W2.
-    const Mat3 W11 = (c.slide * l_1 * l_1) * P + WW_relative;
-    const Mat3 W22 = (c.slide * l_2 * l_2) * P + WW_relative;
-    const Mat3 W12 = (c.slide * l_1 * l_2) * P - WW_relative;
-    out.self_1 << UU, UW_1, UW_1.transpose(), W11;
-    out.self_2 << UU, -UW_2, -UW_2.transpose(), W22;
-    out.coupling << -UU, UW_2, -UW_1.transpose(), W12;
-
-    // Slide drive: force 2 l c_sh P E n on 1, and on sphere i the torque l_i n x (that force).
-    const Vec3 slide_drive = (2.0 * l * c.slide) * (En - n * n.dot(En));
-    const Vec3 direction = n.cross(slide_drive);
-    out.drive << squeeze_drive + slide_drive, l_1 * direction, -squeeze_drive - slide_drive, l_2 * direction;
-  }
+  BlocksSink<Dof> sink{out};
+  visit_pair_resistance<Dof>(c, n, strain_rate, sink);
   return out;
 }
 

@@ -1,9 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <set>
 
 #include "engine/case/case.hpp"
 #include "sweep/campaign.hpp"
+#include "sweep/resolver.hpp"
 
 using namespace froth::sweep;
 using froth::CaseError;
@@ -177,4 +180,23 @@ TEST(Campaign, FitFormNoneLeavesPointsUnfitted) {
   } catch (const CampaignError& error) {
     EXPECT_EQ(error.path(), "fit.form");
   }
+}
+
+// Every campaign froth ships must run as it stands: a broken file in campaigns/ would fail a user's
+// first command, before anything tells them why.
+TEST(Campaign, EveryShippedCampaignExpandsAndResolvesWithTheEngine) {
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(FROTH_SOURCE_DIR) + "/campaigns")) {
+    if (entry.path().extension() != ".json") continue;
+    ++files;
+    std::ifstream in(entry.path());
+    SCOPED_TRACE(entry.path().filename().string());
+    std::vector<ResolvedCase> cases;
+    EXPECT_NO_THROW(cases = expand_and_resolve(parse_campaign(Json::parse(in)), engine_resolver()));
+    EXPECT_FALSE(cases.empty());
+    std::set<std::string> ids;
+    for (const ResolvedCase& c : cases) ids.insert(c.case_id);
+    EXPECT_EQ(ids.size(), cases.size());  // distinct cases, each once
+  }
+  EXPECT_GE(files, 15);  // the directory was found and read
 }

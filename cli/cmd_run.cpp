@@ -75,7 +75,9 @@ int run_case(const RunOptions& options) {
   }
   const std::optional<std::int64_t> limit =
       options.max_memory > 0 ? std::optional<std::int64_t>(static_cast<std::int64_t>(options.max_memory)) : std::nullopt;
-  if (const std::string refusal = memory_refusal(c, limit); !refusal.empty()) {
+  // The estimate depends on the thread count (threaded assembly keeps more per pair): the run's own.
+  const int threads = set_threads(options.threads);
+  if (const std::string refusal = memory_refusal(c, threads, limit); !refusal.empty()) {
     std::cerr << "froth run: cannot run " << options.case_path << ": " << refusal << "\n";
     return exit_cannot_run;
   }
@@ -101,7 +103,7 @@ int run_case(const RunOptions& options) {
   RunContext context;
   context.out_dir = options.out_dir;
   context.config_cache_dir = options.config_cache;
-  context.threads = set_threads(options.threads);
+  context.threads = threads;
   context.stop_requested = [] { return stop_signal != 0; };
   Progress progress(c.scene + " " + c.case_id, stderr_is_terminal());
   if (!options.quiet) context.progress = &progress;

@@ -78,13 +78,8 @@ std::int64_t particle_count(const Case& c) {
   return c.particles.count.value_or(static_cast<int>(c.particles.positions.size()));
 }
 
-// The case's phi, or the one its positions and box give (inline positions).
-double volume_fraction(const Case& c) {
-  if (c.particles.phi > 0 || c.particles.box_lengths.size() != 3) return c.particles.phi;
-  const auto& box = c.particles.box_lengths;
-  const double sphere = 4.0 / 3.0 * std::numbers::pi * std::pow(c.particles.radius, 3);
-  return static_cast<double>(particle_count(c)) * sphere / (box[0] * box[1] * box[2]);
-}
+// The case's phi, or the one its inline positions and box give: the memory estimate's.
+double volume_fraction(const Case& c) { return estimated_volume_fraction(c); }
 
 std::string_view kind_name(const Case& c) { return c.is_bubble() ? "bubble" : "sphere"; }
 
@@ -190,7 +185,7 @@ double setup_seconds(const Case& c, bool configuration_cached) {
 
 double estimated_iterations(const Case& c) { return iterations_at(c, c.solver.tolerance); }
 
-CaseCost estimate_case_cost(const Case& c, bool configuration_cached) {
+CaseCost estimate_case_cost(const Case& c, bool configuration_cached, int threads) {
   CaseCost cost;
   const Length length = run_length(c);
   cost.steps = std::max<std::int64_t>(0, length.steps);
@@ -209,7 +204,7 @@ CaseCost estimate_case_cost(const Case& c, bool configuration_cached) {
                      static_cast<double>(frames(c, cost.steps)) *
                          (frame_seconds + frame_seconds_per_particle * static_cast<double>(count));
   cost.setup_seconds = setup_seconds(c, configuration_cached);
-  cost.memory_bytes = estimated_memory_bytes(count);
+  cost.memory_bytes = estimated_memory_bytes(c, threads);
   return cost;
 }
 

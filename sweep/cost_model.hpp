@@ -19,7 +19,8 @@ struct CaseCost {
   double cpu_seconds = 0;
   // Building the starting configuration (or reading it from the cache): result.json's `setup_seconds`.
   double setup_seconds = 0;
-  // Peak memory: engine/scenes/memory_estimate.hpp, the number `froth run --max-memory` compares.
+  // Peak memory on the worker's threads: engine/scenes/memory_estimate.hpp, the number `froth run`
+  // compares with --max-memory.
   std::int64_t memory_bytes = 0;
   std::int64_t steps = 0;
   double iterations_per_solve = 0;  // 0 for `inertial` (no solve)
@@ -31,8 +32,10 @@ struct CaseCost {
 };
 
 // `configuration_cached`: the case's starting configuration is already in the configuration cache
-// (or another case of the campaign builds it first), so it is read, not built.
-CaseCost estimate_case_cost(const Case& c, bool configuration_cached);
+// (or another case of the campaign builds it first), so it is read, not built. `threads`: the
+// worker's OpenMP threads (`froth run --threads`), which the memory depends on (not the CPU seconds:
+// they are one thread's).
+CaseCost estimate_case_cost(const Case& c, bool configuration_cached, int threads);
 
 // The estimated CG iterations per solve (at least 1, at most solver.max_iterations).
 double estimated_iterations(const Case& c);

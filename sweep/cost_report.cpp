@@ -191,7 +191,8 @@ std::string slurm_cost_advice(const std::vector<CaseCostLine>& lines, int cpus_p
   text << "  Slurm: suggested per array task --time-limit " << format_slurm_time(suggested) << " ("
        << slurm_time_safety_factor << " x the largest case's ~" << format_duration(largest)
        << ", at least " << format_duration(slurm_minimum_time_seconds) << ") and --mem "
-       << (run.memory + (1 << 20) - 1) / (1 << 20) << "M (the memory estimate, margin included); allocation ~"
+       << (run.memory + (1 << 20) - 1) / (1 << 20) << "M (the memory estimate on "
+       << plural(static_cast<std::size_t>(std::max(1, cpus_per_task)), "thread") << ", margin included); allocation ~"
        << two_digits(run.total * std::max(1, cpus_per_task) / 3600) << " core-hours ("
        << plural(run.seconds.size(), "task") << " x " << plural(static_cast<std::size_t>(std::max(1, cpus_per_task)), "core")
        << ")\n";
@@ -223,8 +224,9 @@ std::string status_cost_report(const std::vector<db::CaseOutcome>& outcomes) {
     std::optional<CaseCost> cost;
     try {
       // Compared: the stepping loop (cpu_seconds), which the configuration does not enter; for the
-      // cases still to run it is taken as cached (status does not know the work folder).
-      cost = estimate_case_cost(case_from_resolved(outcome.resolved), true);
+      // cases still to run it is taken as cached (status does not know the work folder). The memory,
+      // which depends on the workers' threads, is not reported here: any thread count will do.
+      cost = estimate_case_cost(case_from_resolved(outcome.resolved), true, 1);
     } catch (const std::exception&) {
       continue;  // a resolved case this engine cannot read: no estimate
     }

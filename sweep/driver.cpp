@@ -721,14 +721,14 @@ void print_slurm_dry_run(const SweepOptions& options, const Campaign& campaign, 
 }
 
 // The case's cost: measured when done, else estimated (its configuration read if the workers' cache
-// has it or an earlier case to run builds it).
+// has it or an earlier case to run builds it; its memory on the workers' `threads`).
 CaseCostLine cost_line(const ResolvedCase& item, const std::optional<db::CaseState>& state,
                        const std::optional<db::Database>& database, bool to_run, const fs::path& cache_dir,
-                       std::set<fs::path>& built_earlier) {
+                       std::set<fs::path>& built_earlier, int threads) {
   CaseCostLine line{item.case_id, std::nullopt, std::nullopt, to_run};
   try {
     const Case c = case_from_resolved(item.resolved);
-    line.estimate = estimate_case_cost(c, !to_run || configuration_cached(c, cache_dir, built_earlier));
+    line.estimate = estimate_case_cost(c, !to_run || configuration_cached(c, cache_dir, built_earlier), threads);
   } catch (const std::exception&) {
     // A resolved case this engine cannot read: shown as "?", not counted.
   }
@@ -743,14 +743,26 @@ void print_dry_run(const SweepOptions& options, const Campaign& campaign, const 
   if (fs::exists(options.db_path)) database.emplace(options.db_path, db::OpenMode::read_only);
   const fs::path cache_dir = work_dir_of(options) / "configurations";
   std::set<fs::path> built_earlier;
+  std::vector<std::optional<db::CaseState>> states;
+  for (const ResolvedCase& item : cases)
+    states.push_back(database ? db::case_state(*database, item.case_id) : std::nullopt);
+  const auto to_run = static_cast<int>(std::count_if(
+      states.begin(), states.end(), [&](const auto& state) { return would_run(state, options.retry_failed); }));
+  // The workers' shape as the sweep would choose it: their threads decide each case's memory.
+  std::optional<WorkerShape> local;
+  if (options.backend != BackendKind::slurm)
+    local = choose_worker_shape(options.workers, options.threads, available_cores(), to_run);
+  const int threads = local ? local->threads : options.slurm.cpus_per_task;
   std::vector<CaseCostLine> costs;
   std::map<std::string, int> counts;
   out << "campaign " << campaign.name << ": " << cases.size() << " distinct cases\n";
-  for (const ResolvedCase& item : cases) {
-    const auto state = database ? db::case_state(*database, item.case_id) : std::nullopt;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const ResolvedCase& item = cases[i];
+    const auto& state = states[i];
     const std::string status = state ? db::to_string(state->status) : "new";
     ++counts[status];
-    costs.push_back(cost_line(item, state, database, would_run(state, options.retry_failed), cache_dir, built_earlier));
+    costs.push_back(
+        cost_line(item, state, database, would_run(state, options.retry_failed), cache_dir, built_earlier, threads));
     const std::string memory = costs.back().estimate ? format_bytes(costs.back().estimate->memory_bytes) : "?";
     char cells[48];
     std::snprintf(cells, sizeof cells, "%9s %8s", cost_cell(costs.back()).c_str(), memory.c_str());
@@ -760,13 +772,9 @@ void print_dry_run(const SweepOptions& options, const Campaign& campaign, const 
   std::string summary;
   for (const auto& [status, count] : counts) summary += (summary.empty() ? "" : ", ") + std::to_string(count) + " " + status;
   out << summary << "\n";
-  if (options.backend == BackendKind::slurm) {
-    out << dry_run_cost_summary(costs, std::nullopt)
-        << slurm_cost_advice(costs, options.slurm.cpus_per_task, options.slurm.time_limit);
-  } else {
-    const auto to_run = static_cast<int>(std::count_if(costs.begin(), costs.end(), [](const auto& l) { return l.to_run; }));
-    out << dry_run_cost_summary(costs, choose_worker_shape(options.workers, options.threads, available_cores(), to_run));
-  }
+  out << dry_run_cost_summary(costs, local);
+  if (options.backend == BackendKind::slurm)
+    out << slurm_cost_advice(costs, options.slurm.cpus_per_task, options.slurm.time_limit);
   if (database && database->schema_version() < db::current_schema_version())
     out << "(" << options.db_path.string() << " has schema version " << database->schema_version()
         << "; the next froth sweep on it migrates it to " << db::current_schema_version()

@@ -241,7 +241,7 @@ void resolve_count_and_phi(const Section& p, const Context& c, Json& out) {
   const int count = static_cast<int>(schema::integer(p.user("count"), p.path("count"), 1, int_max));
   const double phi = read_phi(p, "particles.count");
   // A size distribution's box holds the volume of the radii drawn for this seed: phi is exact. Drawing
-  // them here is bounded far above any runnable N (10^7 particles need about 60 GB, memory_estimate).
+  // them here is bounded far above any runnable N (10^7 particles need 6-100 GB, memory_estimate.cpp).
   constexpr int max_drawn_count = 10'000'000;
   if (!c.radius_value.is_number() && count > max_drawn_count)
     fail(p.path("count"),

@@ -63,8 +63,9 @@ TEST(Inputs, CaseLargerThanTheMemoryIsRefusedNamingBothNumbers) {
   const Scratch scratch("memory");
   expect_run(scratch, "billion", R"({"scene": "shear", "particles": {"kind": "bubble", "phi": 0.3, "count": 1000000000}})",
              {3, {"not enough memory", "needs about", "1000000000 particles", "more than the available"}});
-  expect_run(scratch, "limit", froth::robustness::small_shear_case(), {3, {"needs about 26 MB", "limit of 10 MB"}}, "",
-             "--max-memory 10M");
+  // 20 MiB fixed + 100 bubbles (engine/scenes/memory_estimate.cpp), one thread.
+  expect_run(scratch, "limit", froth::robustness::small_shear_case(),
+             {3, {"needs about 21 MB", "100 particles, 1 thread", "limit of 10 MB"}}, "", "--max-memory 10M -t 1");
   expect_run(scratch, "fits", froth::robustness::small_shear_case(), {0, {}}, "", "--max-memory 1G");
 }
 

@@ -80,21 +80,23 @@ TEST(CostCommands, DryRunEstimatesEveryCaseThenShowsWhatTheDoneOnesMeasured) {
   const CommandOutput before = run_froth("sweep " + arguments(scratch, two, worker) + " --dry-run --workers 2 --threads 1");
   ASSERT_EQ(before.code, 0) << before.text;
   // Per case: id, status, ~estimated CPU, estimated memory, sweep, parameters.
-  EXPECT_TRUE(has_line(before.text, "[0-9a-f]{16}  new     +~[0-9.]+s +25 MB  sweeps\\[0\\]  phi=0\\.1")) << before.text;
+  // 20 bubbles on one thread: the estimate's fixed 20 MiB and 20 x ~1 kB (engine/scenes/memory_estimate.cpp).
+  EXPECT_TRUE(has_line(before.text, "[0-9a-f]{16}  new     +~[0-9.]+s +21 MB  sweeps\\[0\\]  phi=0\\.1")) << before.text;
   EXPECT_TRUE(has_line(before.text, "2 new")) << before.text;
   EXPECT_TRUE(has_line(before.text, "  to run: 2 cases, ~[0-9.]+s CPU; largest ~[0-9.]+s \\([0-9a-f]{16}\\); memory up "
-                                    "to ~25 MB per worker")) << before.text;
+                                    "to ~21 MB per worker")) << before.text;
   EXPECT_NE(before.text.find("wall time on 2 workers x 1 thread: ~"), std::string::npos) << before.text;
   EXPECT_NE(before.text.find("assuming ideal scaling over workers"), std::string::npos) << before.text;
   EXPECT_FALSE(fs::exists(scratch.db())) << "a dry run created the database";
 
   ASSERT_EQ(run_froth("sweep " + arguments(scratch, two, worker)).code, 0);
   const auto three = scratch.write("three.json", campaign("0.1, 0.2, 0.3"));
-  const CommandOutput after = run_froth("sweep " + arguments(scratch, three, worker) + " --dry-run --workers 1");
+  const CommandOutput after =
+      run_froth("sweep " + arguments(scratch, three, worker) + " --dry-run --workers 1 --threads 1");
   ASSERT_EQ(after.code, 0) << after.text;
   // Done cases show their measured cost (no ~), the new one its estimate.
-  EXPECT_TRUE(has_line(after.text, "[0-9a-f]{16}  done  +1\\.5s +25 MB  sweeps\\[0\\]  phi=0\\.2")) << after.text;
-  EXPECT_TRUE(has_line(after.text, "[0-9a-f]{16}  new  +~[0-9.]+s +25 MB  sweeps\\[0\\]  phi=0\\.3")) << after.text;
+  EXPECT_TRUE(has_line(after.text, "[0-9a-f]{16}  done  +1\\.5s +21 MB  sweeps\\[0\\]  phi=0\\.2")) << after.text;
+  EXPECT_TRUE(has_line(after.text, "[0-9a-f]{16}  new  +~[0-9.]+s +21 MB  sweeps\\[0\\]  phi=0\\.3")) << after.text;
   EXPECT_TRUE(has_line(after.text, "  to run: 1 case, ~[0-9.]+s CPU.*")) << after.text;
   EXPECT_TRUE(has_line(after.text, "  done: 2 cases took 3\\.0s CPU \\(estimated ~[0-9.]+s, x[0-9.]+\\)")) << after.text;
 }
@@ -106,11 +108,54 @@ TEST(CostCommands, SlurmDryRunSuggestsATimeLimitAndMemoryPerTask) {
   const CommandOutput dry = run_froth("sweep " + arguments(scratch, file, worker) + " --dry-run --backend slurm "
                                       "--cpus-per-task 2 --work-dir " + (scratch.dir / "work").string());
   ASSERT_EQ(dry.code, 0) << dry.text;
-  // Tiny cases: the 10-minute floor; 24 MiB + 20 x 6000 B estimated -> 25M (MiB, rounded up).
+  // Tiny cases: the 10-minute floor; 20 MiB + 1 MiB for the second thread + 20 x ~1 kB -> 22M (MiB,
+  // rounded up).
   EXPECT_TRUE(has_line(dry.text, "  Slurm: suggested per array task --time-limit 0:10:00 \\(2 x the largest case's ~[0-9.]+s, "
-                                 "at least 10m00s\\) and --mem 25M \\(the memory estimate, margin included\\); "
+                                 "at least 10m00s\\) and --mem 22M \\(the memory estimate on 2 threads, margin "
+                                 "included\\); "
                                  "allocation ~0\\.00 core-hours \\(2 tasks x 2 cores\\)")) << dry.text;
   EXPECT_EQ(dry.text.find("wall time on"), std::string::npos) << "Slurm, not the driver, decides what runs at once";
+}
+
+namespace {
+
+// The memory column of the dry run's only case line, in MB.
+double dry_run_memory_mb(const std::string& text) {
+  std::smatch match;
+  if (!std::regex_search(text, match, std::regex("[0-9a-f]{16}  new +~[0-9.a-z]+ +([0-9]+) MB"))) return -1;
+  return std::stod(match[1].str());
+}
+
+// sbatch --mem suggested by the Slurm dry run, in MiB.
+double slurm_mem_mib(const std::string& text) {
+  std::smatch match;
+  if (!std::regex_search(text, match, std::regex("--mem ([0-9]+)M"))) return -1;
+  return std::stod(match[1].str());
+}
+
+}  // namespace
+
+TEST(CostCommands, DryRunMemoryIsOnTheWorkersThreads) {
+  const Scratch scratch("threads");
+  const auto worker = scratch.write("worker.sh", fake_worker, true);
+  const auto file = scratch.write("c.json", R"({"name": "big", "base": {"scene": "shear",
+  "particles": {"kind": "sphere", "count": 16000, "phi": 0.5}, "run": {"strain": 1}}, "sweeps": [{"seed": [1]}]})");
+  const auto dry = [&](const std::string& more) {
+    return run_froth("sweep " + arguments(scratch, file, worker) + " --dry-run " + more);
+  };
+  const CommandOutput one = dry("--workers 1 --threads 1"), two = dry("--workers 1 --threads 2");
+  // Measured 57 MiB on one thread, 119 MiB on two (bench/memory_estimate.py); each estimate covers its own.
+  EXPECT_GT(dry_run_memory_mb(one.text), 57 * 1.048576) << one.text;
+  EXPECT_GT(dry_run_memory_mb(two.text), 119 * 1.048576) << two.text;
+  EXPECT_GT(dry_run_memory_mb(two.text), 2 * dry_run_memory_mb(one.text)) << one.text << two.text;
+  const std::string per_worker = std::to_string(static_cast<int>(dry_run_memory_mb(two.text))) + " MB per worker";
+  EXPECT_NE(two.text.find("memory up to ~" + per_worker), std::string::npos) << two.text;
+  const std::string slurm = "--backend slurm --work-dir " + (scratch.dir / "work").string() + " --cpus-per-task ";
+  const CommandOutput slurm_one = dry(slurm + "1"), slurm_two = dry(slurm + "2");
+  EXPECT_GT(slurm_mem_mib(slurm_one.text), 57) << slurm_one.text;
+  EXPECT_GT(slurm_mem_mib(slurm_two.text), 2 * slurm_mem_mib(slurm_one.text)) << slurm_two.text;
+  EXPECT_NE(slurm_two.text.find("(the memory estimate on 2 threads, margin included)"), std::string::npos)
+      << slurm_two.text;
 }
 
 TEST(CostCommands, StatusSetsTheEstimateAgainstTheMeasuredCost) {

@@ -28,8 +28,8 @@ Json with(Json user_case, const std::string& section, const std::string& key, co
   return user_case;
 }
 
-CaseCost cost_of(const Json& user_case, bool cached = true) {
-  return estimate_case_cost(froth::load_case(user_case), cached);
+CaseCost cost_of(const Json& user_case, bool cached = true, int threads = 1) {
+  return estimate_case_cost(froth::load_case(user_case), cached, threads);
 }
 
 }  // namespace
@@ -163,12 +163,18 @@ TEST(CostModel, TrajectoryFramesAndConfigurationBuildsAreCounted) {
   EXPECT_NEAR(built.total_seconds(), built.cpu_seconds + built.setup_seconds, 1e-12);
 }
 
-TEST(CostModel, MemoryIsTheEnginesOwnEstimate) {
-  for (const int count : {100, 1000, 64000}) {
-    const Case c = froth::load_case(shear_case("sphere", 0.4, count));
-    EXPECT_EQ(estimate_case_cost(c, true).memory_bytes, froth::estimated_memory_bytes(c)) << count;
-  }
+TEST(CostModel, MemoryIsTheEnginesOwnEstimateOnTheWorkersThreads) {
+  for (const int count : {100, 1000, 64000})
+    for (const int threads : {1, 2, 8}) {
+      const Case c = froth::load_case(shear_case("sphere", 0.4, count));
+      EXPECT_EQ(estimate_case_cost(c, true, threads).memory_bytes, froth::estimated_memory_bytes(c, threads))
+          << count << " particles, " << threads << " threads";
+    }
   EXPECT_GT(cost_of(shear_case("bubble", 0.3, 8000)).memory_bytes, cost_of(shear_case("bubble", 0.3, 1000)).memory_bytes);
+  // The CPU seconds are one thread's whatever the workers' threads; the memory is not.
+  const Json big = shear_case("sphere", 0.5, 64000);
+  EXPECT_EQ(cost_of(big, true, 2).cpu_seconds, cost_of(big, true, 1).cpu_seconds);
+  EXPECT_GT(cost_of(big, true, 2).memory_bytes, 2 * cost_of(big, true, 1).memory_bytes);
 }
 
 TEST(CostModel, ScenesThatDecideTheirLengthAreMarkedAsGuesses) {
@@ -220,7 +226,7 @@ TEST(CostReport, SlurmAdviceDoublesTheLargestCaseAndWarnsOfAShortLimit) {
                                            {"cccc", big, 10.0, false}};
   const std::string advice = froth::sweep::slurm_cost_advice(lines, 2, std::string("0:30:00"));
   EXPECT_NE(advice.find("--time-limit 1:40:00"), std::string::npos) << advice;  // 2 x 50 min
-  EXPECT_NE(advice.find("--mem 100M"), std::string::npos) << advice;
+  EXPECT_NE(advice.find("--mem 100M (the memory estimate on 2 threads, margin included)"), std::string::npos) << advice;
   EXPECT_NE(advice.find("~1.70 core-hours (2 tasks x 2 cores)"), std::string::npos) << advice;
   EXPECT_NE(advice.find("warning: --time-limit 0:30:00 is shorter"), std::string::npos) << advice;
   EXPECT_EQ(froth::sweep::slurm_cost_advice(lines, 1, std::string("2:00:00")).find("warning"), std::string::npos);
@@ -251,7 +257,7 @@ TEST(CostReport, DryRunSummaryAddsWhatIsToRunAndComparesWhatIsDone) {
 
 TEST(CostReport, StatusSetsEachDoneCaseAgainstItsEstimate) {
   const Json resolved = froth::resolve_case(shear_case());
-  const double estimate = estimate_case_cost(froth::case_from_resolved(resolved), true).cpu_seconds;
+  const double estimate = estimate_case_cost(froth::case_from_resolved(resolved), true, 1).cpu_seconds;
   auto outcome = [&](const std::string& id, froth::db::CaseStatus status, std::optional<double> cpu) {
     froth::db::CaseOutcome o;
     o.case_id = id;

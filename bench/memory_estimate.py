@@ -2,10 +2,10 @@
 """Peak memory of `froth run` against froth's own pre-run estimate (issue 18, "a campaign's cost
 before it runs"; engine/scenes/memory_estimate.cpp).
 
-Runs three steps (dt 0.01, strain 0.03; inertial dt 0.0005) of count-based shear cases, one at a time, under
-`/usr/bin/time -v` and reads the maximum resident set size: bubbles and spheres, phi 0.1 / 0.3 / 0.5,
-N 4000 and 16000 (the marginal cost per particle is the slope between them), on 1 and 2 threads,
-for each variant (integrator, solver keys, output every step). Prints per case the measured RSS,
+Runs three steps (dt 0.01, strain 0.03; inertial dt 0.0005) of count-based shear cases, one at a
+time, under `/usr/bin/time -v` and reads the maximum resident set size: bubbles and spheres, phi 0.1 /
+0.3 / 0.5 / 0.6, N 4000 and 16000 (the marginal cost per particle is the slope between them), on 1
+and 2 threads, for each variant (integrator, solver keys, frames, radii; combinations). Prints per case the measured RSS,
 the measured marginal kB per particle, froth's estimate, and estimate / measured.
 
 The estimate is froth's, not a copy of the formula: each case is also given to `froth run` with
@@ -19,7 +19,7 @@ Finished runs are reused from --work while the binary and the case are unchanged
 
 Usage: /usr/bin/python3 bench/memory_estimate.py [--froth build/froth] [--work /tmp/froth-memest]
            [--counts 4000 16000] [--threads 1 2] [--variants euler midpoint ...] [--kinds bubble sphere]
-           [--phis 0.1 0.3 0.5] [--fresh] [--markdown] [--estimate-froth OTHER_FROTH]
+           [--phis 0.1 0.3 0.5 0.6] [--fresh] [--markdown] [--estimate-froth OTHER_FROTH]
 """
 import argparse
 import hashlib
@@ -155,7 +155,7 @@ def main():
     parser.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     parser.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=list(VARIANTS))
     parser.add_argument("--kinds", nargs="+", default=["bubble", "sphere"], choices=["bubble", "sphere"])
-    parser.add_argument("--phis", type=float, nargs="+", default=[0.1, 0.3, 0.5])
+    parser.add_argument("--phis", type=float, nargs="+", default=[0.1, 0.3, 0.5, 0.6])
     parser.add_argument("--fresh", action="store_true", help="run again even when a finished run is in --work")
     parser.add_argument("--markdown", action="store_true", help="print the table as Markdown")
     args = parser.parse_args()

@@ -2,7 +2,12 @@
 """Runs every case of bench/pair_pass/cases with two froth binaries (one thread) and says whether their
 result.json files are bit-identical, apart from timings, the version stamp and fields only one side has.
 
-    /usr/bin/python3 bench/pair_pass/compare.py OLD_FROTH NEW_FROTH [--out DIR] [--threads N]
+    /usr/bin/python3 bench/pair_pass/compare.py OLD_FROTH NEW_FROTH [--out DIR] [--threads N] [--cases DIR]
+
+The 14 cases hold at most 700 particles, below parallel_minimum_particles (engine/core/parallel.hpp):
+their loops run on one thread whatever --threads says. bench/pair_pass/thread-cases holds cases above
+it, where --threads 2 runs the threaded loops (OLD and NEW may be one binary at 1 and at 2 threads:
+--old-threads).
 
 Numbers are compared as parsed doubles (json reads the shortest round-trip text froth writes, so equal
 text is equal bits). Exit 1 if any case differs.
@@ -59,12 +64,15 @@ def main():
     parser.add_argument("new")
     parser.add_argument("--out", default="/tmp/froth-pair-pass-compare")
     parser.add_argument("--threads", type=int, default=1)
+    parser.add_argument("--old-threads", type=int, help="OLD's thread count (default: --threads)")
+    parser.add_argument("--cases", default=str(pathlib.Path(__file__).parent / "cases"))
     args = parser.parse_args()
-    cases = sorted((pathlib.Path(__file__).parent / "cases").glob("*.json"))
+    old_threads = args.old_threads or args.threads
+    cases = sorted(pathlib.Path(args.cases).glob("*.json"))
     out = pathlib.Path(args.out)
     failed = False
     for case in cases:
-        old = run(args.old, case, out / ("old-" + case.stem), args.threads)
+        old = run(args.old, case, out / ("old-" + case.stem), old_threads)
         new = run(args.new, case, out / ("new-" + case.stem), args.threads)
         diff, only = differences(old, new)
         headline = {k: old.get(k) for k in HEADLINE if k in old}

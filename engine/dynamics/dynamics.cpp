@@ -100,6 +100,34 @@ struct PairSeparation {
   double distance_squared;
 };
 
+// The calling thread's index and its team's size (one thread without OpenMP).
+int thread_index() {
+#ifdef _OPENMP
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+int thread_count() {
+#ifdef _OPENMP
+  return omp_get_num_threads();
+#else
+  return 1;
+#endif
+}
+int max_threads() {
+#ifdef _OPENMP
+  return omp_get_max_threads();
+#else
+  return 1;
+#endif
+}
+
+// The pair loop works on chunks of this many listed pairs: a chunk's scratch stays in L1.
+constexpr std::size_t pair_chunk = 256;
+using ChunkSeparations = std::array<PairSeparation, pair_chunk>;
+using ChunkOffsets = std::array<int, pair_chunk>;
+
 // A pair inside the lubrication cutoff. Kept compact (what each integrator derives from it lives in
 // its own array) so the pair pass streams through little memory.
 struct LubricatedPair {
@@ -415,15 +443,20 @@ class DynamicsImpl final : public Dynamics::Impl {
   // pair's minimum image and squared distance and lists those in range without a data-dependent
   // branch, so the core overlaps successive pairs' dependency chains (the skin test mispredicted for
   // about a fifth of the pairs and serialised them); the second applies the laws to the pairs in range.
-  // Every sum keeps its order, so the bits are those of one pass.
+  // Every sum keeps its order, so the bits are those of one pass. On threads (threaded_pair_loop) the
+  // chunks are evaluated in parallel and their results summed afterwards in this loop's order.
   template <bool EqualRadii, Measure M>
   void pair_loop(const Positions& x, const LeesEdwardsBox& box, Vector& load) {
+    if (pair_loops_in_parallel()) {
+      threaded_pair_loop<EqualRadii, M>(x, box, load);
+      return;
+    }
     const std::vector<PairIndex>& pairs = neighbours_.pairs();
     int current = -1;  // the first particle of the pairs being visited
     Vec3 force_on_current = Vec3::Zero();
     for (std::size_t begin = 0; begin < pairs.size(); begin += pair_chunk) {
       const std::size_t end = std::min(pairs.size(), begin + pair_chunk);
-      const int in_range = find_separations<EqualRadii>(pairs, begin, end, x, box);
+      const int in_range = find_separations<EqualRadii>(pairs, begin, end, x, box, separations_, chunk_in_range_);
       if constexpr (M != Measure::nothing)
         for (std::size_t k = begin; k < end; ++k)
           record_closest<EqualRadii>(pairs[k], separations_[k - begin].distance_squared);
@@ -445,18 +478,18 @@ class DynamicsImpl final : public Dynamics::Impl {
     if (current >= 0) load.template segment<3>(Dof * current) = force_on_current;
   }
 
-  // Pass one over pairs [begin, end): separations_ and, in list order, the offsets of the pairs in
-  // range (chunk_in_range_); returns their count.
+  // Pass one over pairs [begin, end): separations and, in list order, the offsets of the pairs in
+  // range; returns their count.
   template <bool EqualRadii>
   int find_separations(const std::vector<PairIndex>& pairs, std::size_t begin, std::size_t end, const Positions& x,
-                       const LeesEdwardsBox& box) {
+                       const LeesEdwardsBox& box, ChunkSeparations& separations, ChunkOffsets& in_range_offsets) const {
     int in_range = 0;
     for (std::size_t k = begin; k < end; ++k) {
       const PairIndex& p = pairs[k];
       const Vec3 r = box.minimum_image(x[p.j] - x[p.i]);
       const double distance_squared = r.squaredNorm();
-      separations_[k - begin] = {r, distance_squared};
-      chunk_in_range_[in_range] = static_cast<int>(k - begin);
+      separations[k - begin] = {r, distance_squared};
+      in_range_offsets[in_range] = static_cast<int>(k - begin);
       // Beyond range (or this pair's own reach): in the list's skin, only a candidate for the closest pair.
       const bool beyond = distance_squared > range_squared_ || (!EqualRadii && beyond_pair_reach(p, distance_squared));
       in_range += beyond ? 0 : 1;
@@ -473,10 +506,14 @@ class DynamicsImpl final : public Dynamics::Impl {
     const double distance = std::sqrt(s.distance_squared);
     if (distance < 1e-9 * radius_) fail_coincident(p, box);
     const double contact = EqualRadii ? 2 * radius_ : contact_distance(p);
-    if constexpr (M != Measure::nothing) record_overlap(distance, contact);
+    if constexpr (M != Measure::nothing)
+      record_overlap(distance, contact, statistics_.overlapping_pairs, statistics_.deepest_overlap);
     if (!direct_.empty()) {
       const Vec3 n = s.r / distance;
-      const double magnitude = direct_magnitude<EqualRadii, M>(p, s.r, n, distance);
+      const double magnitude =
+          direct_magnitude<EqualRadii, M>(p, distance, statistics_.pairs_at_cap, [&](std::size_t k, double law_magnitude) {
+            direct_virial_[k] += s.r * (-law_magnitude * n).transpose();
+          });
       if (magnitude != 0) {
         const Vec3 force_on_1 = -magnitude * n;
         force_on_first += force_on_1;
@@ -487,6 +524,250 @@ class DynamicsImpl final : public Dynamics::Impl {
     if (!lubrication_) return;
     chunk_lubricated_[lubricated_in_chunk] = {p.i, p.j, s.r, distance};
     lubricated_in_chunk += distance - contact <= case_.model.h_cut ? 1 : 0;
+  }
+
+  // ---- The pair loop on threads ----------------------------------------------------------------
+  // Each thread evaluates a block of consecutive chunks and keeps, per listed pair, what the serial
+  // loop would add (its force on the first particle, zero where none acts; with stress, its separation
+  // and each law's magnitude); statistics are folded per block, lubricated pairs appended per block.
+  // The sums then happen in the serial loop's order: each particle's force (and virial) gathered over
+  // its pairs in list order, lubricated pairs and statistics in block order, the laws' virials pair by
+  // pair. So the bits are those of pair_loop at any thread count.
+  //
+  // A block's statistics, folded over its pairs as record_closest and record_overlap fold them.
+  struct PairBlockTally {
+    // The serial fold replaces the closest pair whenever !(r^2 >= closest^2): after a NaN distance
+    // every pair replaces it. Each block's fold starts as if after a NaN (its first pair is taken),
+    // which is the serial result from any start when the block holds a NaN (saw_nan) and otherwise
+    // the candidate to compare with what came before.
+    double closest_squared = NAN;
+    int closest = -1;  // listed pair index
+    bool saw_nan = false;
+    double closest_ratio_squared = INFINITY;  // mixed radii, a plain strict minimum
+    int ratio_closest = -1;
+    int overlapping_pairs = 0;
+    double deepest_overlap = 0;
+    int pairs_at_cap = 0;
+    int coincident = -1;  // the first listed pair whose centres coincide (the serial loop throws there)
+  };
+  struct PairBlock {
+    PairBlockTally tally;
+    std::vector<LubricatedPair> lubricated;  // block 0 appends to lubricated_ itself
+    std::size_t lubricated_offset = 0;
+  };
+
+  template <bool EqualRadii, Measure M>
+  void threaded_pair_loop(const Positions& x, const LeesEdwardsBox& box, Vector& load) {
+    const std::vector<PairIndex>& pairs = neighbours_.pairs();
+    const int particles = static_cast<int>(x.size());
+    update_pair_incidence(pairs, particles);
+    const bool forces = !direct_.empty();
+    if (forces) {
+      resize_for_overwrite(pair_force_, pairs.size());
+      if constexpr (M == Measure::stress) {
+        resize_for_overwrite(pair_r_, pairs.size());
+        resize_for_overwrite(pair_distance_, pairs.size());
+        resize_for_overwrite(pair_law_magnitude_, pairs.size() * direct_.size());
+      }
+    }
+    const int chunks = static_cast<int>((pairs.size() + pair_chunk - 1) / pair_chunk);
+    if (thread_blocks_.size() < static_cast<std::size_t>(max_threads())) thread_blocks_.resize(max_threads());
+    int blocks = 1;
+#pragma omp parallel
+    {
+      const int threads = thread_count(), t = thread_index();
+      if (t == 0) blocks = threads;
+      PairBlock& block = thread_blocks_[t];
+      block.tally = PairBlockTally{};
+      std::vector<LubricatedPair>& lubricated = t == 0 ? lubricated_ : block.lubricated;
+      lubricated.clear();
+      const int first = static_cast<int>(static_cast<std::int64_t>(chunks) * t / threads);
+      const int last = static_cast<int>(static_cast<std::int64_t>(chunks) * (t + 1) / threads);
+      for (int c = first; c < last; ++c)
+        evaluate_chunk<EqualRadii, M>(pairs, c * pair_chunk, std::min(pairs.size(), (c + 1) * pair_chunk), x, box,
+                                      block.tally, lubricated);
+#pragma omp barrier
+      if (forces) {
+#pragma omp for schedule(static) nowait
+        for (int i = 0; i < particles; ++i) gather_pair_terms<M>(i, load);
+      }
+#pragma omp single
+      {
+        std::size_t total = lubricated_.size();
+        for (int b = 1; b < threads; ++b) {
+          thread_blocks_[b].lubricated_offset = total;
+          total += thread_blocks_[b].lubricated.size();
+        }
+        lubricated_.resize(total);
+      }
+      if (t > 0) std::copy(block.lubricated.begin(), block.lubricated.end(), lubricated_.begin() + block.lubricated_offset);
+    }
+    for (int b = 0; b < blocks; ++b)
+      if (thread_blocks_[b].tally.coincident >= 0) fail_coincident(pairs[thread_blocks_[b].tally.coincident], box);
+    if constexpr (M != Measure::nothing)
+      for (int b = 0; b < blocks; ++b) add_block_statistics<EqualRadii>(thread_blocks_[b].tally, pairs);
+    if constexpr (M == Measure::stress)
+      if (forces) add_direct_virials<EqualRadii>(pairs);
+  }
+
+  // One chunk on a thread: the two passes of pair_loop, each pair's results kept by its list index.
+  template <bool EqualRadii, Measure M>
+  void evaluate_chunk(const std::vector<PairIndex>& pairs, std::size_t begin, std::size_t end, const Positions& x,
+                      const LeesEdwardsBox& box, PairBlockTally& tally, std::vector<LubricatedPair>& lubricated) {
+    ChunkSeparations separations;
+    ChunkOffsets in_range_offsets;
+    std::array<LubricatedPair, pair_chunk> chunk_lubricated;
+    const int in_range = find_separations<EqualRadii>(pairs, begin, end, x, box, separations, in_range_offsets);
+    if constexpr (M != Measure::nothing)
+      for (std::size_t k = begin; k < end; ++k)
+        tally_closest<EqualRadii>(tally, pairs[k], static_cast<int>(k), separations[k - begin].distance_squared);
+    const bool forces = !direct_.empty();
+    if (forces) {
+      // Pairs out of range add nothing: a zero (never -0) leaves every sum's bits alone.
+      std::fill(pair_force_.begin() + begin, pair_force_.begin() + end, Vec3::Zero());
+      if constexpr (M == Measure::stress) {
+        std::fill(pair_r_.begin() + begin, pair_r_.begin() + end, Vec3::Zero());
+        std::fill(pair_distance_.begin() + begin, pair_distance_.begin() + end, INFINITY);  // beyond every law
+      }
+    }
+    const std::size_t laws = direct_.size();
+    int lubricated_in_chunk = 0;
+    for (int c = 0; c < in_range; ++c) {
+      const std::size_t k = begin + in_range_offsets[c];
+      const PairIndex& p = pairs[k];
+      const PairSeparation& s = separations[in_range_offsets[c]];
+      const double distance = std::sqrt(s.distance_squared);
+      if (distance < 1e-9 * radius_) {
+        if (tally.coincident < 0) tally.coincident = static_cast<int>(k);
+        continue;
+      }
+      const double contact = EqualRadii ? 2 * radius_ : contact_distance(p);
+      if constexpr (M != Measure::nothing)
+        record_overlap(distance, contact, tally.overlapping_pairs, tally.deepest_overlap);
+      if (forces) {
+        const Vec3 n = s.r / distance;
+        const double magnitude =
+            direct_magnitude<EqualRadii, M>(p, distance, tally.pairs_at_cap, [&](std::size_t law, double law_magnitude) {
+              pair_law_magnitude_[k * laws + law] = law_magnitude;
+            });
+        if (magnitude != 0) pair_force_[k] = -magnitude * n;
+        if constexpr (M == Measure::stress) {
+          pair_r_[k] = s.r;
+          pair_distance_[k] = distance;
+        }
+      }
+      if (!lubrication_) continue;
+      chunk_lubricated[lubricated_in_chunk] = {p.i, p.j, s.r, distance};
+      lubricated_in_chunk += distance - contact <= case_.model.h_cut ? 1 : 0;
+    }
+    lubricated.insert(lubricated.end(), chunk_lubricated.begin(), chunk_lubricated.begin() + lubricated_in_chunk);
+  }
+
+  // record_closest for a block (PairBlockTally).
+  template <bool EqualRadii>
+  void tally_closest(PairBlockTally& tally, const PairIndex& p, int k, double distance_squared) const {
+    if constexpr (!EqualRadii) {
+      const double contact = contact_distance(p);
+      const double ratio_squared = distance_squared / (contact * contact);
+      if (ratio_squared < tally.closest_ratio_squared) {
+        tally.closest_ratio_squared = ratio_squared;
+        tally.ratio_closest = k;
+      }
+    }
+    tally.saw_nan = tally.saw_nan || std::isnan(distance_squared);
+    if (distance_squared >= tally.closest_squared) return;
+    tally.closest_squared = distance_squared;
+    tally.closest = k;
+  }
+
+  // A block's statistics into statistics_, blocks in list order: the serial folds' results.
+  template <bool EqualRadii>
+  void add_block_statistics(const PairBlockTally& tally, const std::vector<PairIndex>& pairs) {
+    if (tally.closest >= 0 && (tally.saw_nan || !(tally.closest_squared >= closest_squared_))) {
+      closest_squared_ = tally.closest_squared;
+      statistics_.min_centre_distance = std::sqrt(tally.closest_squared);
+      statistics_.closest_i = pairs[tally.closest].i;
+      statistics_.closest_j = pairs[tally.closest].j;
+    }
+    if (!EqualRadii && tally.ratio_closest >= 0 && tally.closest_ratio_squared < closest_ratio_squared_) {
+      closest_ratio_squared_ = tally.closest_ratio_squared;
+      statistics_.min_contact_ratio = std::sqrt(tally.closest_ratio_squared);
+      statistics_.contact_closest_i = pairs[tally.ratio_closest].i;
+      statistics_.contact_closest_j = pairs[tally.ratio_closest].j;
+    }
+    statistics_.overlapping_pairs += tally.overlapping_pairs;
+    statistics_.deepest_overlap = std::max(statistics_.deepest_overlap, tally.deepest_overlap);
+    statistics_.pairs_at_cap += tally.pairs_at_cap;
+  }
+
+  // Particle i's direct force (and, with stress, its half virials) over its pairs in the serial loop's
+  // order: the list is sorted by i with i < j, so first the pairs where i is second (in list order),
+  // then i's own run, which the serial loop sums in a register starting from the load in memory.
+  template <Measure M>
+  void gather_pair_terms(int i, Vector& load) {
+    const int* second = pairs_as_second_.data();
+    Vec3 force = load.template segment<3>(Dof * i);
+    for (int s = second_start_[i]; s < second_start_[i + 1]; ++s) force -= pair_force_[second[s]];
+    for (int k = run_start_[i]; k < run_start_[i + 1]; ++k) force += pair_force_[k];
+    load.template segment<3>(Dof * i) = force;
+    if constexpr (M == Measure::stress) {
+      // Pairs where no force acts hold r = 0 or f = 0: their zero terms leave the sum's bits alone.
+      Mat3& virial_sum = particle_virial_[i];
+      for (int s = second_start_[i]; s < second_start_[i + 1]; ++s) {
+        const Mat3 virial = pair_r_[second[s]] * pair_force_[second[s]].transpose();
+        virial_sum += 0.5 * virial;
+      }
+      for (int k = run_start_[i]; k < run_start_[i + 1]; ++k) {
+        const Mat3 virial = pair_r_[k] * pair_force_[k].transpose();
+        virial_sum += 0.5 * virial;
+      }
+    }
+  }
+
+  // Each law's virial summed over the pairs in range in list order, as apply_pair sums it (serial: one
+  // sum per law; only the steps that measure stress).
+  template <bool EqualRadii>
+  void add_direct_virials(const std::vector<PairIndex>& pairs) {
+    const std::size_t laws = direct_.size();
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      const double distance = pair_distance_[k];
+      if (std::isinf(distance)) continue;  // out of range (a pair in range has a finite or NaN distance)
+      const PairIndex& p = pairs[k];
+      const Vec3& r = pair_r_[k];
+      const Vec3 n = r / distance;
+      const double a_1 = EqualRadii ? radius_ : radii_[p.i], a_2 = EqualRadii ? radius_ : radii_[p.j];
+      for (std::size_t law = 0; law < laws; ++law) {
+        if (distance >= law_cutoff<EqualRadii>(law, a_1, a_2)) continue;
+        direct_virial_[law] += r * (-pair_law_magnitude_[k * laws + law] * n).transpose();
+      }
+    }
+  }
+
+  // Where each particle's terms lie in the list (gather_pair_terms): its run [run_start_[i],
+  // run_start_[i + 1]) and the pairs where it is second, in list order. Rebuilt with the list.
+  void update_pair_incidence(const std::vector<PairIndex>& pairs, int particles) {
+    if (incidence_rebuild_ == neighbours_.rebuild_count() && incidence_pairs_ == pairs.size() &&
+        run_start_.size() == static_cast<std::size_t>(particles) + 1)
+      return;
+    run_start_.assign(particles + 1, 0);
+    second_start_.assign(particles + 1, 0);
+    int previous_i = 0;
+    for (const PairIndex& p : pairs) {
+      if (p.i < previous_i || p.j <= p.i)
+        throw std::logic_error("dynamics: the neighbour list is not sorted by i with i < j");
+      previous_i = p.i;
+      ++run_start_[p.i + 1];
+      ++second_start_[p.j + 1];
+    }
+    for (int i = 0; i < particles; ++i) {
+      run_start_[i + 1] += run_start_[i];
+      second_start_[i + 1] += second_start_[i];
+    }
+    resize_for_overwrite(pairs_as_second_, pairs.size());
+    std::vector<int> cursor(second_start_.begin(), second_start_.end() - 1);
+    for (std::size_t k = 0; k < pairs.size(); ++k) pairs_as_second_[cursor[pairs[k].j]++] = static_cast<int>(k);
+    incidence_rebuild_ = neighbours_.rebuild_count();
+    incidence_pairs_ = pairs.size();
   }
 
   void start_stress(const LeesEdwardsBox& box) {
@@ -582,10 +863,10 @@ class DynamicsImpl final : public Dynamics::Impl {
     statistics_.contact_closest_j = statistics_.closest_j;
   }
 
-  void record_overlap(double distance, double contact) {
+  static void record_overlap(double distance, double contact, int& overlapping_pairs, double& deepest_overlap) {
     if (distance < contact) {
-      ++statistics_.overlapping_pairs;
-      statistics_.deepest_overlap = std::max(statistics_.deepest_overlap, contact - distance);
+      ++overlapping_pairs;
+      deepest_overlap = std::max(deepest_overlap, contact - distance);
     }
   }
 
@@ -606,20 +887,27 @@ class DynamicsImpl final : public Dynamics::Impl {
 
   // All laws' forces on the pair, summed along n before the one load update per pair (the LJ range
   // gives bubbles about 27 pairs per particle). One visit of the case's law set per pair: every
-  // compiled-in law's formula is inlined (direct_force.hpp), in registry order.
-  template <bool EqualRadii, Measure M>
-  double direct_magnitude(const PairIndex& p, const Vec3& r, const Vec3& n, double distance) {
+  // compiled-in law's formula is inlined (direct_force.hpp), in registry order. When measuring stress
+  // each acting law's magnitude goes to on_law(law index, magnitude), for its virial.
+  template <bool EqualRadii, Measure M, class OnLaw>
+  double direct_magnitude(const PairIndex& p, double distance, int& pairs_at_cap, OnLaw&& on_law) const {
     double magnitude_sum = 0;
     const double a_1 = EqualRadii ? radius_ : radii_[p.i], a_2 = EqualRadii ? radius_ : radii_[p.j];
     direct_.for_each([&](const auto& law, std::size_t k) {
-      if (distance >= (EqualRadii ? direct_cutoff_[k] : direct_reach_[k].at(a_1 + a_2) * (1 + reach_margin))) return;
+      if (distance >= law_cutoff<EqualRadii>(k, a_1, a_2)) return;
       const double magnitude = law.normal_force(distance, a_1, a_2);
       magnitude_sum += magnitude;
-      if constexpr (M == Measure::stress) direct_virial_[k] += r * (-magnitude * n).transpose();
+      if constexpr (M == Measure::stress) on_law(k, magnitude);
       if constexpr (M != Measure::nothing)
-        if (law.at_cap(distance, a_1, a_2)) ++statistics_.pairs_at_cap;
+        if (law.at_cap(distance, a_1, a_2)) ++pairs_at_cap;
     });
     return magnitude_sum;
+  }
+
+  // Where law k stops acting on a pair of radii a_1, a_2.
+  template <bool EqualRadii>
+  double law_cutoff(std::size_t k, double a_1, double a_2) const {
+    return EqualRadii ? direct_cutoff_[k] : direct_reach_[k].at(a_1 + a_2) * (1 + reach_margin);
   }
 
   // Half of a pair's virial r (x) f_12 to each of its particles (per-particle stress, physics.md 7).
@@ -833,11 +1121,19 @@ class DynamicsImpl final : public Dynamics::Impl {
   Positions displacement_since_build_;
   std::vector<Vec3> external_;
   std::vector<LubricatedPair> lubricated_;
-  // The pair loop's chunk: its pairs' separations and the offsets of those in range (pair_loop).
-  static constexpr std::size_t pair_chunk = 256;
-  std::array<PairSeparation, pair_chunk> separations_;
-  std::array<int, pair_chunk> chunk_in_range_;
+  // The serial pair loop's chunk: its pairs' separations and the offsets of those in range (pair_loop).
+  ChunkSeparations separations_;
+  ChunkOffsets chunk_in_range_;
   std::array<LubricatedPair, pair_chunk> chunk_lubricated_;
+  // The pair loop on threads (threaded_pair_loop): per listed pair its force on the first particle and,
+  // when measuring stress, its separation, distance (infinite out of range) and each law's magnitude;
+  // per thread a block's tally; where each particle's terms lie in the list.
+  std::vector<Vec3> pair_force_, pair_r_;
+  std::vector<double> pair_distance_, pair_law_magnitude_;
+  std::vector<PairBlock> thread_blocks_;
+  std::vector<int> run_start_, second_start_, pairs_as_second_;
+  std::int64_t incidence_rebuild_ = -1;
+  std::size_t incidence_pairs_ = 0;
   std::vector<SolveReport> step_solves_;
   // Scratch reused every step (fresh allocations of these sizes are page-faulted in each time).
   Positions velocity_, half_positions_, half_wrapped_;

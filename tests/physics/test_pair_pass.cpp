@@ -4,7 +4,16 @@
 // chunk boundaries while its force is summed in a register; a sheared box, so the Lees-Edwards image
 // is in play. Lubrication is kept out (h_cut below every gap): with the far field alone each particle's
 // disturbance velocity is its direct force over its drag.
+//
+// Above parallel_minimum_particles on two threads the pass runs on threads (chunks evaluated apart,
+// every sum gathered afterwards in the serial order): the direct forces, the statistics, the
+// lubricated pairs and the virials must be the one-thread bits.
+#include <cstring>
 #include <random>
+#include <tuple>
+
+#include "engine/core/parallel.hpp"
+#include "engine/config/configuration.hpp"
 
 #include "engine/interactions/direct_force.hpp"
 #include "engine/interactions/far_field.hpp"
@@ -107,4 +116,163 @@ TEST(PairPass, DirectForcesAndClosestPairOverManyChunksAreTheBruteForceSums) {
   EXPECT_EQ(s.closest_j, expected.closest_j);
   EXPECT_NEAR(s.min_centre_distance, expected.min_distance, 1e-12);
   EXPECT_EQ(s.overlapping_pairs, 0);
+}
+
+namespace {
+
+// A built configuration (phi, count) at radius 0.7 with the case at `radius`: above 0.7 the closest
+// pairs overlap and the elastic law reaches its cap. The overlap rule is off (0) so such a step runs.
+Case dense_case(const std::string& kind, const std::string& integrator, double phi, int count, double case_radius,
+                Json model = Json::object()) {
+  ConfigurationRequest request;
+  request.radius = 0.7;
+  request.phi = phi;
+  request.count = count;
+  request.seed = 11;
+  const InitialConfiguration base = build_configuration(request);
+  return load_case({{"scene", "shear"},
+                    {"particles", {{"kind", kind}, {"radius", case_radius}, {"positions", positions_json(base.positions)},
+                                   {"box", base.box_lengths.x()}}},
+                    {"model", model},
+                    {"flow", {{"viscosity", viscosity}, {"shear_rate", shear_rate}}},
+                    {"run", {{"integrator", integrator}, {"dt", 1e-4}, {"strain", 0.01}, {"max_overlap_distance", 0}}}});
+}
+
+LeesEdwardsBox box_of_case(const Case& c) {
+  const auto& L = c.particles.box_lengths;
+  return LeesEdwardsBox(Vec3(L[0], L[1], L[2]), c.flow.shear_rate);
+}
+
+// What the first step's pair pass leads to, and the positions after a few more (with list rebuilds).
+struct PassOutput {
+  Positions velocities;  // the first step's disturbance velocities: the direct forces through the solve
+  PairStatistics statistics;
+  StressParts stress;  // the direct laws' and the lubricated pairs' virials
+  std::vector<Mat3> particle_stress;
+  Positions positions;
+  std::int64_t rebuilds = 0;
+};
+
+PassOutput run_on(const Case& c, int threads, std::vector<double> radii = {}) {
+#ifdef _OPENMP
+  const int previous = omp_get_max_threads();
+  omp_set_num_threads(threads);
+#endif
+  EXPECT_EQ(runs_parallel(static_cast<int>(c.particles.positions.size())), threads > 1)
+      << "the threaded pair pass must be the one under test";
+  Dynamics d(c, box_of_case(c), c.particles.positions, std::move(radii));
+  d.step(/*measure_stress=*/true);
+  PassOutput out{d.velocities(), d.pair_statistics(), d.stress(), d.particle_stress(), {}, 0};
+  for (int s = 0; s < 12; ++s) d.step(s % 4 == 0);
+  out.positions = d.positions();
+  out.rebuilds = d.neighbour_rebuilds();
+#ifdef _OPENMP
+  omp_set_num_threads(previous);
+#endif
+  return out;
+}
+
+template <class T>
+bool same_bits(const T& a, const T& b) {
+  return std::memcmp(&a, &b, sizeof(T)) == 0;
+}
+
+bool same_bits(const Positions& a, const Positions& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (!same_bits(a[i], b[i])) return false;
+  return true;
+}
+
+void expect_same_bits(const PassOutput& one, const PassOutput& two, const std::string& label) {
+  EXPECT_TRUE(same_bits(one.velocities, two.velocities)) << label << ": direct forces (velocities)";
+  const PairStatistics &s1 = one.statistics, &s2 = two.statistics;
+  EXPECT_TRUE(same_bits(s1.min_centre_distance, s2.min_centre_distance)) << label;
+  EXPECT_EQ(s1.closest_i, s2.closest_i) << label;
+  EXPECT_EQ(s1.closest_j, s2.closest_j) << label;
+  EXPECT_TRUE(same_bits(s1.min_contact_ratio, s2.min_contact_ratio)) << label;
+  EXPECT_EQ(s1.contact_closest_i, s2.contact_closest_i) << label;
+  EXPECT_EQ(s1.contact_closest_j, s2.contact_closest_j) << label;
+  EXPECT_EQ(s1.overlapping_pairs, s2.overlapping_pairs) << label;
+  EXPECT_TRUE(same_bits(s1.deepest_overlap, s2.deepest_overlap)) << label;
+  EXPECT_EQ(s1.pairs_at_cap, s2.pairs_at_cap) << label;
+  EXPECT_EQ(s1.pairs_with_zeroed_coefficient, s2.pairs_with_zeroed_coefficient) << label;
+  EXPECT_TRUE(same_bits(one.stress.lubrication, two.stress.lubrication)) << label << ": lubricated pairs' virial";
+  ASSERT_EQ(one.stress.direct.size(), two.stress.direct.size()) << label;
+  for (const auto& [law, virial] : one.stress.direct)
+    EXPECT_TRUE(same_bits(virial, two.stress.direct.at(law))) << label << ": virial of " << law;
+  ASSERT_EQ(one.particle_stress.size(), two.particle_stress.size()) << label;
+  int differing = 0;
+  for (std::size_t i = 0; i < one.particle_stress.size(); ++i)
+    differing += same_bits(one.particle_stress[i], two.particle_stress[i]) ? 0 : 1;
+  EXPECT_EQ(differing, 0) << label << ": particle stresses";
+  EXPECT_TRUE(same_bits(one.positions, two.positions)) << label << ": positions after 13 steps";
+  EXPECT_EQ(one.rebuilds, two.rebuilds) << label;
+}
+
+// Radii 0.85 a to 1.05 a on a fixed pattern.
+std::vector<double> mixed_radii(const Case& c) {
+  std::vector<double> radii(c.particles.positions.size());
+  for (std::size_t i = 0; i < radii.size(); ++i)
+    radii[i] = c.particles.radius * (0.85 + 0.2 * static_cast<double>((i * 37) % 100) / 100.0);
+  return radii;
+}
+
+}  // namespace
+
+TEST(PairPassThreads, TwoThreadsGiveTheOneThreadForcesStatisticsLubricatedPairsAndVirials) {
+#ifndef _OPENMP
+  GTEST_SKIP() << "built without OpenMP";
+#endif
+  const int count = parallel_minimum_particles + 300;
+  // LJ, elastic and repulsion on dense bubbles (overlaps, caps, hundreds of chunks); midpoint's half
+  // step measures nothing; spheres have no direct law, only the lubricated list and statistics.
+  const Case bubbles = dense_case("bubble", "midpoint", 0.5, count, 0.72, {{"repulsion", {{"strength", 5}}}, {"elastic", {{"delta_max", 0.002}}}});
+  const Case spheres = dense_case("sphere", "euler", 0.4, count, 0.7);
+  const Case inertial = dense_case("bubble", "inertial", 0.4, count, 0.7);
+  for (const auto& [label, c, radii] :
+       {std::tuple{"bubbles", bubbles, std::vector<double>{}}, std::tuple{"mixed bubbles", bubbles, mixed_radii(bubbles)},
+        std::tuple{"spheres", spheres, std::vector<double>{}}, std::tuple{"inertial bubbles", inertial, std::vector<double>{}}}) {
+    const PassOutput one = run_on(c, 1, radii);
+    const PassOutput two = run_on(c, 2, radii);
+    expect_same_bits(one, two, label);
+    if (std::string(label) == "bubbles") {
+      // The statistics and laws the comparison is about must be in play.
+      EXPECT_GT(one.statistics.overlapping_pairs, 0);
+      EXPECT_GT(one.statistics.pairs_at_cap, 0);
+      EXPECT_EQ(one.stress.direct.size(), 3u);
+      EXPECT_NE(one.stress.lubrication(0, 1), 0.0);
+    }
+  }
+}
+
+// The serial pass throws at the first coincident pair in list order; on threads the same pair is named.
+TEST(PairPassThreads, CoincidentCentresAreReportedForTheFirstPairOnAnyThreadCount) {
+#ifndef _OPENMP
+  GTEST_SKIP() << "built without OpenMP";
+#endif
+  Case c = dense_case("bubble", "euler", 0.3, parallel_minimum_particles + 300, 0.7);
+  Positions x = c.particles.positions;
+  x[2301] = x[2300];  // in the second half of the list: the second thread's block
+  x[11] = x[10];
+  auto message_on = [&](int threads) {
+#ifdef _OPENMP
+    const int previous = omp_get_max_threads();
+    omp_set_num_threads(threads);
+#endif
+    std::string message = "no failure";
+    try {
+      Dynamics d(c, box_of_case(c), x);
+      d.step();
+    } catch (const SimulationFailure& failure) {
+      message = failure.what();
+    }
+#ifdef _OPENMP
+    omp_set_num_threads(previous);
+#endif
+    return message;
+  };
+  const std::string one = message_on(1);
+  EXPECT_NE(one.find("particles 10 and 11 coincide"), std::string::npos) << one;
+  EXPECT_EQ(message_on(2), one);
 }

@@ -100,19 +100,12 @@ struct PairSeparation {
   double distance_squared;
 };
 
-// The calling thread's index and its team's size (one thread without OpenMP).
+// The calling thread's index and the most threads a parallel region may have (0 and 1 without OpenMP).
 int thread_index() {
 #ifdef _OPENMP
   return omp_get_thread_num();
 #else
   return 0;
-#endif
-}
-int thread_count() {
-#ifdef _OPENMP
-  return omp_get_num_threads();
-#else
-  return 1;
 #endif
 }
 int max_threads() {
@@ -444,13 +437,15 @@ class DynamicsImpl final : public Dynamics::Impl {
   // branch, so the core overlaps successive pairs' dependency chains (the skin test mispredicted for
   // about a fifth of the pairs and serialised them); the second applies the laws to the pairs in range.
   // Every sum keeps its order, so the bits are those of one pass. On threads (threaded_pair_loop) the
-  // chunks are evaluated in parallel and their results summed afterwards in this loop's order.
+  // chunks are evaluated in parallel and their results summed afterwards in this loop's order; the
+  // steps that measure stress stay here (bench/README.md, "The pair pass on threads").
   template <bool EqualRadii, Measure M>
   void pair_loop(const Positions& x, const LeesEdwardsBox& box, Vector& load) {
-    if (pair_loops_in_parallel()) {
-      threaded_pair_loop<EqualRadii, M>(x, box, load);
-      return;
-    }
+    if constexpr (M != Measure::stress)
+      if (pair_loops_in_parallel()) {
+        threaded_pair_loop<EqualRadii, M>(x, box, load);
+        return;
+      }
     const std::vector<PairIndex>& pairs = neighbours_.pairs();
     int current = -1;  // the first particle of the pairs being visited
     Vec3 force_on_current = Vec3::Zero();
@@ -527,18 +522,20 @@ class DynamicsImpl final : public Dynamics::Impl {
   }
 
   // ---- The pair loop on threads ----------------------------------------------------------------
-  // Each thread evaluates a block of consecutive chunks and keeps, per listed pair, what the serial
-  // loop would add (its force on the first particle, zero where none acts; with stress, its separation
-  // and each law's magnitude); statistics are folded per block, lubricated pairs appended per block.
-  // The sums then happen in the serial loop's order: each particle's force (and virial) gathered over
-  // its pairs in list order, lubricated pairs and statistics in block order, the laws' virials pair by
-  // pair. So the bits are those of pair_loop at any thread count.
+  // Threads take chunks as they come (a thread that the machine holds back does not hold up the pass)
+  // and keep, per listed pair, what the serial loop would add to the loads: its force on the first
+  // particle, zero where none acts. Statistics are folded per chunk, lubricated pairs appended to the
+  // thread's own list, each chunk's run of them noted. The sums then happen in the serial loop's
+  // order: each particle's force gathered over its pairs in list order, lubricated pairs and
+  // statistics in chunk order. Nothing depends on which thread took which chunk, so the bits are those
+  // of pair_loop. Not for the steps that measure stress: the virials are single sums over all pairs in
+  // list order, and kept per pair they made such a step slower on threads than in pair_loop.
   //
-  // A block's statistics, folded over its pairs as record_closest and record_overlap fold them.
-  struct PairBlockTally {
+  // A chunk's statistics, folded over its pairs as record_closest and record_overlap fold them.
+  struct PairChunkTally {
     // The serial fold replaces the closest pair whenever !(r^2 >= closest^2): after a NaN distance
-    // every pair replaces it. Each block's fold starts as if after a NaN (its first pair is taken),
-    // which is the serial result from any start when the block holds a NaN (saw_nan) and otherwise
+    // every pair replaces it. Each chunk's fold starts as if after a NaN (its first pair is taken),
+    // which is the serial result from any start when the chunk holds a NaN (saw_nan) and otherwise
     // the candidate to compare with what came before.
     double closest_squared = NAN;
     int closest = -1;  // listed pair index
@@ -550,10 +547,11 @@ class DynamicsImpl final : public Dynamics::Impl {
     int pairs_at_cap = 0;
     int coincident = -1;  // the first listed pair whose centres coincide (the serial loop throws there)
   };
-  struct PairBlock {
-    PairBlockTally tally;
-    std::vector<LubricatedPair> lubricated;  // block 0 appends to lubricated_ itself
-    std::size_t lubricated_offset = 0;
+  // Where a chunk's lubricated pairs are: `count` of them from `start` in thread `thread`'s list; in
+  // lubricated_ from `offset`.
+  struct ChunkLubricated {
+    int thread = 0;
+    std::size_t start = 0, count = 0, offset = 0;
   };
 
   template <bool EqualRadii, Measure M>
@@ -562,58 +560,57 @@ class DynamicsImpl final : public Dynamics::Impl {
     const int particles = static_cast<int>(x.size());
     update_pair_incidence(pairs, particles);
     const bool forces = !direct_.empty();
-    if (forces) {
-      resize_for_overwrite(pair_force_, pairs.size());
-      if constexpr (M == Measure::stress) {
-        resize_for_overwrite(pair_r_, pairs.size());
-        resize_for_overwrite(pair_distance_, pairs.size());
-        resize_for_overwrite(pair_law_magnitude_, pairs.size() * direct_.size());
-      }
-    }
+    if (forces) resize_for_overwrite(pair_force_, pairs.size());
     const int chunks = static_cast<int>((pairs.size() + pair_chunk - 1) / pair_chunk);
-    if (thread_blocks_.size() < static_cast<std::size_t>(max_threads())) thread_blocks_.resize(max_threads());
-    int blocks = 1;
+    resize_for_overwrite(chunk_tallies_, chunks);
+    resize_for_overwrite(chunk_lubricated_runs_, chunks);
+    if (thread_lubricated_.size() < static_cast<std::size_t>(max_threads())) thread_lubricated_.resize(max_threads());
 #pragma omp parallel
     {
-      const int threads = thread_count(), t = thread_index();
-      if (t == 0) blocks = threads;
-      PairBlock& block = thread_blocks_[t];
-      block.tally = PairBlockTally{};
-      std::vector<LubricatedPair>& lubricated = t == 0 ? lubricated_ : block.lubricated;
+      const int t = thread_index();
+      std::vector<LubricatedPair>& lubricated = thread_lubricated_[t];
       lubricated.clear();
-      const int first = static_cast<int>(static_cast<std::int64_t>(chunks) * t / threads);
-      const int last = static_cast<int>(static_cast<std::int64_t>(chunks) * (t + 1) / threads);
-      for (int c = first; c < last; ++c)
-        evaluate_chunk<EqualRadii, M>(pairs, c * pair_chunk, std::min(pairs.size(), (c + 1) * pair_chunk), x, box,
-                                      block.tally, lubricated);
-#pragma omp barrier
-      if (forces) {
-#pragma omp for schedule(static) nowait
-        for (int i = 0; i < particles; ++i) gather_pair_terms<M>(i, load);
+#pragma omp for schedule(dynamic, 4)
+      for (int c = 0; c < chunks; ++c) {
+        const std::size_t start = lubricated.size();
+        chunk_tallies_[c] = evaluate_chunk<EqualRadii, M>(
+            pairs, c * pair_chunk, std::min(pairs.size(), (c + 1) * pair_chunk), x, box, lubricated);
+        chunk_lubricated_runs_[c] = {t, start, lubricated.size() - start, 0};
       }
-#pragma omp single
+#pragma omp single nowait
       {
-        std::size_t total = lubricated_.size();
-        for (int b = 1; b < threads; ++b) {
-          thread_blocks_[b].lubricated_offset = total;
-          total += thread_blocks_[b].lubricated.size();
+        std::size_t total = 0;
+        for (ChunkLubricated& run : chunk_lubricated_runs_) {
+          run.offset = total;
+          total += run.count;
         }
-        lubricated_.resize(total);
+        resize_for_overwrite(lubricated_, total);
       }
-      if (t > 0) std::copy(block.lubricated.begin(), block.lubricated.end(), lubricated_.begin() + block.lubricated_offset);
+      if (forces) {
+#pragma omp for schedule(dynamic, 256) nowait
+        for (int i = 0; i < particles; ++i) gather_pair_force(i, load);
+      }
+#pragma omp barrier
+#pragma omp for schedule(dynamic, 16)
+      for (int c = 0; c < chunks; ++c) {
+        const ChunkLubricated& run = chunk_lubricated_runs_[c];
+        const auto source = thread_lubricated_[run.thread].begin() + run.start;
+        std::copy(source, source + run.count, lubricated_.begin() + run.offset);
+      }
     }
-    for (int b = 0; b < blocks; ++b)
-      if (thread_blocks_[b].tally.coincident >= 0) fail_coincident(pairs[thread_blocks_[b].tally.coincident], box);
+    for (int c = 0; c < chunks; ++c)
+      if (chunk_tallies_[c].coincident >= 0) fail_coincident(pairs[chunk_tallies_[c].coincident], box);
     if constexpr (M != Measure::nothing)
-      for (int b = 0; b < blocks; ++b) add_block_statistics<EqualRadii>(thread_blocks_[b].tally, pairs);
-    if constexpr (M == Measure::stress)
-      if (forces) add_direct_virials<EqualRadii>(pairs);
+      for (int c = 0; c < chunks; ++c) add_chunk_statistics<EqualRadii>(chunk_tallies_[c], pairs);
   }
 
   // One chunk on a thread: the two passes of pair_loop, each pair's results kept by its list index.
+  // Flattened so that the laws' formulas are inlined as in pair_loop (left to itself GCC calls LJ).
   template <bool EqualRadii, Measure M>
-  void evaluate_chunk(const std::vector<PairIndex>& pairs, std::size_t begin, std::size_t end, const Positions& x,
-                      const LeesEdwardsBox& box, PairBlockTally& tally, std::vector<LubricatedPair>& lubricated) {
+  [[gnu::flatten]] PairChunkTally evaluate_chunk(const std::vector<PairIndex>& pairs, std::size_t begin,
+                                                 std::size_t end, const Positions& x, const LeesEdwardsBox& box,
+                                                 std::vector<LubricatedPair>& lubricated) {
+    PairChunkTally tally;
     ChunkSeparations separations;
     ChunkOffsets in_range_offsets;
     std::array<LubricatedPair, pair_chunk> chunk_lubricated;
@@ -622,15 +619,9 @@ class DynamicsImpl final : public Dynamics::Impl {
       for (std::size_t k = begin; k < end; ++k)
         tally_closest<EqualRadii>(tally, pairs[k], static_cast<int>(k), separations[k - begin].distance_squared);
     const bool forces = !direct_.empty();
-    if (forces) {
-      // Pairs out of range add nothing: a zero (never -0) leaves every sum's bits alone.
-      std::fill(pair_force_.begin() + begin, pair_force_.begin() + end, Vec3::Zero());
-      if constexpr (M == Measure::stress) {
-        std::fill(pair_r_.begin() + begin, pair_r_.begin() + end, Vec3::Zero());
-        std::fill(pair_distance_.begin() + begin, pair_distance_.begin() + end, INFINITY);  // beyond every law
-      }
-    }
-    const std::size_t laws = direct_.size();
+    // Pairs where no force acts add +0: the loads start at +0, and a sum that starts at +0 is never -0,
+    // so adding +0 leaves its bits alone.
+    if (forces) std::fill(pair_force_.begin() + begin, pair_force_.begin() + end, Vec3::Zero());
     int lubricated_in_chunk = 0;
     for (int c = 0; c < in_range; ++c) {
       const std::size_t k = begin + in_range_offsets[c];
@@ -647,25 +638,20 @@ class DynamicsImpl final : public Dynamics::Impl {
       if (forces) {
         const Vec3 n = s.r / distance;
         const double magnitude =
-            direct_magnitude<EqualRadii, M>(p, distance, tally.pairs_at_cap, [&](std::size_t law, double law_magnitude) {
-              pair_law_magnitude_[k * laws + law] = law_magnitude;
-            });
+            direct_magnitude<EqualRadii, M>(p, distance, tally.pairs_at_cap, [](std::size_t, double) {});
         if (magnitude != 0) pair_force_[k] = -magnitude * n;
-        if constexpr (M == Measure::stress) {
-          pair_r_[k] = s.r;
-          pair_distance_[k] = distance;
-        }
       }
       if (!lubrication_) continue;
       chunk_lubricated[lubricated_in_chunk] = {p.i, p.j, s.r, distance};
       lubricated_in_chunk += distance - contact <= case_.model.h_cut ? 1 : 0;
     }
     lubricated.insert(lubricated.end(), chunk_lubricated.begin(), chunk_lubricated.begin() + lubricated_in_chunk);
+    return tally;
   }
 
-  // record_closest for a block (PairBlockTally).
+  // record_closest for a chunk (PairChunkTally).
   template <bool EqualRadii>
-  void tally_closest(PairBlockTally& tally, const PairIndex& p, int k, double distance_squared) const {
+  void tally_closest(PairChunkTally& tally, const PairIndex& p, int k, double distance_squared) const {
     if constexpr (!EqualRadii) {
       const double contact = contact_distance(p);
       const double ratio_squared = distance_squared / (contact * contact);
@@ -680,9 +666,9 @@ class DynamicsImpl final : public Dynamics::Impl {
     tally.closest = k;
   }
 
-  // A block's statistics into statistics_, blocks in list order: the serial folds' results.
+  // A chunk's statistics into statistics_, chunks in list order: the serial folds' results.
   template <bool EqualRadii>
-  void add_block_statistics(const PairBlockTally& tally, const std::vector<PairIndex>& pairs) {
+  void add_chunk_statistics(const PairChunkTally& tally, const std::vector<PairIndex>& pairs) {
     if (tally.closest >= 0 && (tally.saw_nan || !(tally.closest_squared >= closest_squared_))) {
       closest_squared_ = tally.closest_squared;
       statistics_.min_centre_distance = std::sqrt(tally.closest_squared);
@@ -700,50 +686,18 @@ class DynamicsImpl final : public Dynamics::Impl {
     statistics_.pairs_at_cap += tally.pairs_at_cap;
   }
 
-  // Particle i's direct force (and, with stress, its half virials) over its pairs in the serial loop's
-  // order: the list is sorted by i with i < j, so first the pairs where i is second (in list order),
-  // then i's own run, which the serial loop sums in a register starting from the load in memory.
-  template <Measure M>
-  void gather_pair_terms(int i, Vector& load) {
+  // Particle i's direct force over its pairs in the serial loop's order: the list is sorted by i with
+  // i < j, so first the pairs where i is second (in list order), then i's own run, which the serial
+  // loop sums in a register starting from the load in memory.
+  void gather_pair_force(int i, Vector& load) const {
     const int* second = pairs_as_second_.data();
     Vec3 force = load.template segment<3>(Dof * i);
     for (int s = second_start_[i]; s < second_start_[i + 1]; ++s) force -= pair_force_[second[s]];
     for (int k = run_start_[i]; k < run_start_[i + 1]; ++k) force += pair_force_[k];
     load.template segment<3>(Dof * i) = force;
-    if constexpr (M == Measure::stress) {
-      // Pairs where no force acts hold r = 0 or f = 0: their zero terms leave the sum's bits alone.
-      Mat3& virial_sum = particle_virial_[i];
-      for (int s = second_start_[i]; s < second_start_[i + 1]; ++s) {
-        const Mat3 virial = pair_r_[second[s]] * pair_force_[second[s]].transpose();
-        virial_sum += 0.5 * virial;
-      }
-      for (int k = run_start_[i]; k < run_start_[i + 1]; ++k) {
-        const Mat3 virial = pair_r_[k] * pair_force_[k].transpose();
-        virial_sum += 0.5 * virial;
-      }
-    }
   }
 
-  // Each law's virial summed over the pairs in range in list order, as apply_pair sums it (serial: one
-  // sum per law; only the steps that measure stress).
-  template <bool EqualRadii>
-  void add_direct_virials(const std::vector<PairIndex>& pairs) {
-    const std::size_t laws = direct_.size();
-    for (std::size_t k = 0; k < pairs.size(); ++k) {
-      const double distance = pair_distance_[k];
-      if (std::isinf(distance)) continue;  // out of range (a pair in range has a finite or NaN distance)
-      const PairIndex& p = pairs[k];
-      const Vec3& r = pair_r_[k];
-      const Vec3 n = r / distance;
-      const double a_1 = EqualRadii ? radius_ : radii_[p.i], a_2 = EqualRadii ? radius_ : radii_[p.j];
-      for (std::size_t law = 0; law < laws; ++law) {
-        if (distance >= law_cutoff<EqualRadii>(law, a_1, a_2)) continue;
-        direct_virial_[law] += r * (-pair_law_magnitude_[k * laws + law] * n).transpose();
-      }
-    }
-  }
-
-  // Where each particle's terms lie in the list (gather_pair_terms): its run [run_start_[i],
+  // Where each particle's terms lie in the list (gather_pair_force): its run [run_start_[i],
   // run_start_[i + 1]) and the pairs where it is second, in list order. Rebuilt with the list.
   void update_pair_incidence(const std::vector<PairIndex>& pairs, int particles) {
     if (incidence_rebuild_ == neighbours_.rebuild_count() && incidence_pairs_ == pairs.size() &&
@@ -1125,12 +1079,13 @@ class DynamicsImpl final : public Dynamics::Impl {
   ChunkSeparations separations_;
   ChunkOffsets chunk_in_range_;
   std::array<LubricatedPair, pair_chunk> chunk_lubricated_;
-  // The pair loop on threads (threaded_pair_loop): per listed pair its force on the first particle and,
-  // when measuring stress, its separation, distance (infinite out of range) and each law's magnitude;
-  // per thread a block's tally; where each particle's terms lie in the list.
-  std::vector<Vec3> pair_force_, pair_r_;
-  std::vector<double> pair_distance_, pair_law_magnitude_;
-  std::vector<PairBlock> thread_blocks_;
+  // The pair loop on threads (threaded_pair_loop): per listed pair its force on the first particle; per
+  // chunk its tally and where its lubricated pairs are; per thread its lubricated pairs; where each
+  // particle's terms lie in the list.
+  std::vector<Vec3> pair_force_;
+  std::vector<PairChunkTally> chunk_tallies_;
+  std::vector<ChunkLubricated> chunk_lubricated_runs_;
+  std::vector<std::vector<LubricatedPair>> thread_lubricated_;
   std::vector<int> run_start_, second_start_, pairs_as_second_;
   std::int64_t incidence_rebuild_ = -1;
   std::size_t incidence_pairs_ = 0;

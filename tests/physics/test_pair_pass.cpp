@@ -6,8 +6,8 @@
 // disturbance velocity is its direct force over its drag.
 //
 // Above parallel_minimum_particles on two threads the pass runs on threads (chunks evaluated apart,
-// every sum gathered afterwards in the serial order): the direct forces, the statistics, the
-// lubricated pairs and the virials must be the one-thread bits.
+// every sum gathered afterwards in the serial order) on the steps that do not measure stress: the
+// direct forces, the statistics and the lubricated pairs must be the one-thread bits.
 #include <cstring>
 #include <random>
 #include <tuple>
@@ -143,11 +143,14 @@ LeesEdwardsBox box_of_case(const Case& c) {
   return LeesEdwardsBox(Vec3(L[0], L[1], L[2]), c.flow.shear_rate);
 }
 
-// What the first step's pair pass leads to, and the positions after a few more (with list rebuilds).
+// What the first step's pair pass leads to, the stress of the second, and the positions after a few
+// more (with list rebuilds).
 struct PassOutput {
-  Positions velocities;  // the first step's disturbance velocities: the direct forces through the solve
+  // The first step's (no stress measured: the pass on threads) disturbance velocities, which carry the
+  // direct forces and, through the resistance matrix, the lubricated pairs in their order.
+  Positions velocities;
   PairStatistics statistics;
-  StressParts stress;  // the direct laws' and the lubricated pairs' virials
+  StressParts stress;  // the second step's: the direct laws' and the lubricated pairs' virials
   std::vector<Mat3> particle_stress;
   Positions positions;
   std::int64_t rebuilds = 0;
@@ -161,9 +164,12 @@ PassOutput run_on(const Case& c, int threads, std::vector<double> radii = {}) {
   EXPECT_EQ(runs_parallel(static_cast<int>(c.particles.positions.size())), threads > 1)
       << "the threaded pair pass must be the one under test";
   Dynamics d(c, box_of_case(c), c.particles.positions, std::move(radii));
+  d.step(/*measure_stress=*/false);
+  PassOutput out{d.velocities(), d.pair_statistics(), {}, {}, {}, 0};
   d.step(/*measure_stress=*/true);
-  PassOutput out{d.velocities(), d.pair_statistics(), d.stress(), d.particle_stress(), {}, 0};
-  for (int s = 0; s < 12; ++s) d.step(s % 4 == 0);
+  out.stress = d.stress();
+  out.particle_stress = d.particle_stress();
+  for (int s = 0; s < 11; ++s) d.step(s % 4 == 0);
   out.positions = d.positions();
   out.rebuilds = d.neighbour_rebuilds();
 #ifdef _OPENMP

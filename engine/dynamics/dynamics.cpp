@@ -505,10 +505,10 @@ class DynamicsImpl final : public Dynamics::Impl {
       record_overlap(distance, contact, statistics_.overlapping_pairs, statistics_.deepest_overlap);
     if (!direct_.empty()) {
       const Vec3 n = s.r / distance;
-      const double magnitude =
-          direct_magnitude<EqualRadii, M>(p, distance, statistics_.pairs_at_cap, [&](std::size_t k, double law_magnitude) {
-            direct_virial_[k] += s.r * (-law_magnitude * n).transpose();
-          });
+      auto add_law_virial = [&](std::size_t k, double law_magnitude) {
+        direct_virial_[k] += s.r * (-law_magnitude * n).transpose();
+      };
+      const double magnitude = direct_magnitude<EqualRadii, M>(p, distance, statistics_.pairs_at_cap, add_law_virial);
       if (magnitude != 0) {
         const Vec3 force_on_1 = -magnitude * n;
         force_on_first += force_on_1;

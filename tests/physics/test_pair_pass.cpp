@@ -120,22 +120,26 @@ TEST(PairPass, DirectForcesAndClosestPairOverManyChunksAreTheBruteForceSums) {
 
 namespace {
 
-// A built configuration (phi, count) at radius 0.7 with the case at `radius`: above 0.7 the closest
-// pairs overlap and the elastic law reaches its cap. The overlap rule is off (0) so such a step runs.
+// A built configuration (phi, count) at radius 0.7 with the case at `case_radius`: above 0.7 the
+// closest pairs overlap. The overlap rule is off (0) so such a step runs.
 Case dense_case(const std::string& kind, const std::string& integrator, double phi, int count, double case_radius,
-                Json model = Json::object()) {
+                const Json& model = Json::object()) {
   ConfigurationRequest request;
   request.radius = 0.7;
   request.phi = phi;
   request.count = count;
   request.seed = 11;
   const InitialConfiguration base = build_configuration(request);
+  const Json particles = {{"kind", kind},
+                           {"radius", case_radius},
+                           {"positions", positions_json(base.positions)},
+                           {"box", base.box_lengths.x()}};
+  const Json run = {{"integrator", integrator}, {"dt", 1e-4}, {"strain", 0.01}, {"max_overlap_distance", 0}};
   return load_case({{"scene", "shear"},
-                    {"particles", {{"kind", kind}, {"radius", case_radius}, {"positions", positions_json(base.positions)},
-                                   {"box", base.box_lengths.x()}}},
+                    {"particles", particles},
                     {"model", model},
                     {"flow", {{"viscosity", viscosity}, {"shear_rate", shear_rate}}},
-                    {"run", {{"integrator", integrator}, {"dt", 1e-4}, {"strain", 0.01}, {"max_overlap_distance", 0}}}});
+                    {"run", run}});
 }
 
 LeesEdwardsBox box_of_case(const Case& c) {
@@ -231,14 +235,17 @@ TEST(PairPassThreads, TwoThreadsGiveTheOneThreadForcesStatisticsLubricatedPairsA
   GTEST_SKIP() << "built without OpenMP";
 #endif
   const int count = parallel_minimum_particles + 300;
-  // LJ, elastic and repulsion on dense bubbles (overlaps, caps, hundreds of chunks); midpoint's half
-  // step measures nothing; spheres have no direct law, only the lubricated list and statistics.
-  const Case bubbles = dense_case("bubble", "midpoint", 0.5, count, 0.72, {{"repulsion", {{"strength", 5}}}, {"elastic", {{"delta_max", 0.002}}}});
+  // LJ, elastic (a small delta_max: some pairs at the cap) and repulsion on dense overlapping bubbles
+  // over hundreds of chunks; midpoint's half step measures nothing; spheres (repulsion only) have six
+  // unknowns per particle.
+  const Json all_laws = {{"repulsion", {{"strength", 5}}}, {"elastic", {{"delta_max", 0.002}}}};
+  const Case bubbles = dense_case("bubble", "midpoint", 0.5, count, 0.72, all_laws);
   const Case spheres = dense_case("sphere", "euler", 0.4, count, 0.7);
   const Case inertial = dense_case("bubble", "inertial", 0.4, count, 0.7);
+  const std::vector<double> equal;  // every particle at particles.radius
   for (const auto& [label, c, radii] :
-       {std::tuple{"bubbles", bubbles, std::vector<double>{}}, std::tuple{"mixed bubbles", bubbles, mixed_radii(bubbles)},
-        std::tuple{"spheres", spheres, std::vector<double>{}}, std::tuple{"inertial bubbles", inertial, std::vector<double>{}}}) {
+       {std::tuple{"bubbles", bubbles, equal}, std::tuple{"mixed bubbles", bubbles, mixed_radii(bubbles)},
+        std::tuple{"spheres", spheres, equal}, std::tuple{"inertial bubbles", inertial, equal}}) {
     const PassOutput one = run_on(c, 1, radii);
     const PassOutput two = run_on(c, 2, radii);
     expect_same_bits(one, two, label);

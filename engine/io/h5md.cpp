@@ -129,9 +129,17 @@ class TimeSeries {
     frames_ = dims[0];
     const hsize_t step_frames = hdf5::dataset_dims(step_.id())[0];
     const hsize_t time_frames = hdf5::dataset_dims(time_.id())[0];
-    if (step_frames != frames_ || time_frames != frames_)
-      throw std::runtime_error("H5MD: step, time and value of an element have different lengths");
+    if (step_frames != frames_ || time_frames != frames_) keep_whole_frames(std::min({frames_, step_frames, time_frames}));
     if (frames_ > 0) last_step_ = read_steps().back();
+  }
+
+  // A run killed between the appends of one frame (step, then time, then value) leaves the element's
+  // datasets of different lengths: the frames all three hold are whole, the torn one goes. It was
+  // written after the checkpoint the run resumes from (frames are appended in step order), so the
+  // resumed run writes it again.
+  void keep_whole_frames(hsize_t whole) {
+    for (const hdf5::Dataset* dataset : {&step_, &time_, &value_}) set_frames(dataset->id(), whole);
+    frames_ = whole;
   }
 
   std::vector<std::int64_t> read_steps() const {
@@ -381,20 +389,35 @@ H5mdWriter::H5mdWriter(const std::string& path, std::size_t particle_count, cons
   const hdf5::QuietErrors quiet;
   const hdf5::PropertyList access = hdf5::file_access();
   if (append && std::filesystem::exists(path)) {
-    const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDWR, access.id());
-    if (id >= 0) {
-      state_->file = hdf5::File(id, "open trajectory '" + path + "'");
-      state_->open_existing(path);
-      return;
-    }
-    // A run killed in the middle of a write can leave a file HDF5 cannot open; keep it for
-    // inspection and start a new trajectory at the resumed step rather than failing the restart.
+    if (reopen(path)) return;
+    // A run killed in the middle of a write can leave a file HDF5 cannot open, or one whose
+    // datasets it cannot read; keep it for inspection and start a new trajectory at the resumed
+    // step rather than failing the restart (every later attempt would fail the same way).
     set_aside_path_ = path + ".unreadable";
     std::filesystem::rename(path, *set_aside_path_);
   }
   state_->file = hdf5::File(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.id()),
                             "create trajectory '" + path + "'");
   state_->create_layout(radius, species, creator_version);
+}
+
+bool H5mdWriter::reopen(const std::string& path) {
+  const hdf5::QuietErrors quiet;
+  const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDWR, hdf5::file_access().id());
+  if (id < 0) return false;
+  state_->file = hdf5::File(id, "open trajectory '" + path + "'");
+  try {
+    state_->open_existing(path);
+    return true;
+  } catch (const IoError&) {
+    // HDF5 could not read part of it: close every handle before the file is set aside. (Another
+    // case's trajectory, a different particle count, is not an I/O error and still fails.)
+    auto fresh = std::make_unique<State>();
+    fresh->particle_count = state_->particle_count;
+    fresh->options = state_->options;
+    state_ = std::move(fresh);
+    return false;
+  }
 }
 
 H5mdWriter::H5mdWriter(H5mdWriter&&) noexcept = default;

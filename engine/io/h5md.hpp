@@ -105,12 +105,15 @@ class H5mdWriter {
   void flush();
   // Frames currently in the file.
   std::size_t frame_count() const;
-  // Set when appending found a file HDF5 could not open (a run killed mid-write): it was renamed to
-  // this path and a new trajectory started, which the caller should report as a warning.
+  // Set when appending found a file HDF5 could not open or read (a run killed mid-write): it was
+  // renamed to this path and a new trajectory started, which the caller should report as a warning.
+  // (A frame torn between its datasets is dropped instead, keeping the file: see TimeSeries.)
   const std::optional<std::string>& set_aside_path() const { return set_aside_path_; }
 
  private:
   struct State;
+  // Opens `path` to append to it; false (every handle closed) when HDF5 cannot open or read it.
+  bool reopen(const std::string& path);
   std::unique_ptr<State> state_;
   std::optional<std::string> set_aside_path_;
 };

@@ -226,6 +226,60 @@ TEST(H5md, AppendingToAnUnreadableFileSetsItAsideAndStartsAgain) {
   fs::remove_all(dir);
 }
 
+// A run killed between the appends of one frame (step, then time, then value): the element's step
+// dataset is one longer than its value. Resuming keeps the whole frames and writes the torn one again.
+TEST(H5md, AppendingAfterAFrameTornBetweenItsDatasetsKeepsTheWholeFrames) {
+  const fs::path dir = fresh_directory("append_torn");
+  const std::string path = (dir / "trajectory.h5md").string();
+  MovingSystem system;
+  {
+    H5mdWriter writer(path, MovingSystem::count, radii, species, "v", false);
+    for (int frame = 0; frame < 3; ++frame) writer.write_frame(system.frame(frame, frame));
+  }
+  {  // the torn frame: step 3 appended to the position's step dataset only
+    const hdf5::File file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), "open " + path);
+    const hdf5::Dataset step = hdf5::open_dataset(file.id(), "particles/all/position/step");
+    const hsize_t four = 4;
+    ASSERT_GE(H5Dset_extent(step.id(), &four), 0);
+    const std::int64_t values[4] = {0, 1, 2, 3};
+    ASSERT_GE(H5Dwrite(step.id(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, values), 0);
+  }
+  {
+    H5mdWriter writer(path, MovingSystem::count, radii, species, "v", true);
+    EXPECT_FALSE(writer.set_aside_path().has_value());  // the file is kept: nothing whole is lost
+    EXPECT_EQ(writer.frame_count(), 3u);
+    writer.write_frame(system.frame(3, 3));
+  }
+  for (const char* element : {"particles/all/position", "particles/all/velocity", "observables/strain"})
+    EXPECT_EQ(steps_of(path, element), (std::vector<std::int64_t>{0, 1, 2, 3})) << element;  // and value alike
+  fs::remove_all(dir);
+}
+
+// A file HDF5 opens but cannot read all of (here a dataset of an element is missing, as a torn
+// metadata write can leave it): resuming sets it aside and starts again, instead of failing every
+// later attempt.
+TEST(H5md, AppendingToAFileWithAnUnreadableDatasetSetsItAside) {
+  const fs::path dir = fresh_directory("append_unreadable_dataset");
+  const std::string path = (dir / "trajectory.h5md").string();
+  MovingSystem system;
+  {
+    H5mdWriter writer(path, MovingSystem::count, radii, species, "v", false);
+    for (int frame = 0; frame < 3; ++frame) writer.write_frame(system.frame(frame, frame));
+  }
+  {
+    const hdf5::File file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), "open " + path);
+    ASSERT_GE(H5Ldelete(file.id(), "particles/all/position/time", H5P_DEFAULT), 0);
+  }
+  {
+    H5mdWriter writer(path, MovingSystem::count, radii, species, "v", true);
+    ASSERT_TRUE(writer.set_aside_path().has_value());
+    EXPECT_TRUE(fs::exists(*writer.set_aside_path()));
+    writer.write_frame(system.frame(2, 2));
+  }
+  EXPECT_EQ(steps_of(path, "particles/all/position"), std::vector<std::int64_t>{2});
+  fs::remove_all(dir);
+}
+
 TEST(H5md, AppendingWithAnotherParticleCountFails) {
   const fs::path dir = fresh_directory("append_count");
   const std::string path = (dir / "trajectory.h5md").string();

@@ -193,6 +193,24 @@ TEST(H5md, AppendingAfterARestartDropsFramesFromTheResumedStepOn) {
   fs::remove_all(dir);
 }
 
+// Frames 0 .. count - 1 (step = time = the frame's index) into a new trajectory at `path`.
+void write_new_trajectory(const std::string& path, MovingSystem& system, int count) {
+  H5mdWriter writer(path, MovingSystem::count, radii, species, "v", false);
+  for (int frame = 0; frame < count; ++frame) writer.write_frame(system.frame(frame, frame));
+}
+
+// Appending to `path` sets the file aside (kept for inspection) and starts a new trajectory, whose
+// first frame is then the only one.
+void expect_set_aside_and_started_again(const std::string& path, MovingSystem& system) {
+  {
+    H5mdWriter writer(path, MovingSystem::count, radii, species, "v", true);
+    ASSERT_TRUE(writer.set_aside_path().has_value());
+    EXPECT_TRUE(fs::exists(*writer.set_aside_path()));
+    writer.write_frame(system.frame(2, 2));
+  }
+  EXPECT_EQ(steps_of(path, "particles/all/position"), std::vector<std::int64_t>{2});
+}
+
 TEST(H5md, AppendingToAMissingFileCreatesIt) {
   const fs::path dir = fresh_directory("append_missing");
   const std::string path = (dir / "trajectory.h5md").string();
@@ -209,18 +227,9 @@ TEST(H5md, AppendingToAnUnreadableFileSetsItAsideAndStartsAgain) {
   const fs::path dir = fresh_directory("append_unreadable");
   const std::string path = (dir / "trajectory.h5md").string();
   MovingSystem system;
-  {
-    H5mdWriter writer(path, MovingSystem::count, radii, species, "v", false);
-    for (int frame = 0; frame < 3; ++frame) writer.write_frame(system.frame(frame, frame));
-  }
+  write_new_trajectory(path, system, 3);
   fs::resize_file(path, fs::file_size(path) / 2);  // as if killed while writing
-  {
-    H5mdWriter writer(path, MovingSystem::count, radii, species, "v", true);
-    ASSERT_TRUE(writer.set_aside_path().has_value());
-    EXPECT_TRUE(fs::exists(*writer.set_aside_path()));
-    writer.write_frame(system.frame(2, 2));
-  }
-  EXPECT_EQ(steps_of(path, "particles/all/position"), std::vector<std::int64_t>{2});
+  expect_set_aside_and_started_again(path, system);
   H5mdWriter healthy(path, MovingSystem::count, radii, species, "v", true);
   EXPECT_FALSE(healthy.set_aside_path().has_value());
   fs::remove_all(dir);
@@ -232,10 +241,7 @@ TEST(H5md, AppendingAfterAFrameTornBetweenItsDatasetsKeepsTheWholeFrames) {
   const fs::path dir = fresh_directory("append_torn");
   const std::string path = (dir / "trajectory.h5md").string();
   MovingSystem system;
-  {
-    H5mdWriter writer(path, MovingSystem::count, radii, species, "v", false);
-    for (int frame = 0; frame < 3; ++frame) writer.write_frame(system.frame(frame, frame));
-  }
+  write_new_trajectory(path, system, 3);
   {  // the torn frame: step 3 appended to the position's step dataset only
     const hdf5::File file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), "open " + path);
     const hdf5::Dataset step = hdf5::open_dataset(file.id(), "particles/all/position/step");
@@ -262,21 +268,12 @@ TEST(H5md, AppendingToAFileWithAnUnreadableDatasetSetsItAside) {
   const fs::path dir = fresh_directory("append_unreadable_dataset");
   const std::string path = (dir / "trajectory.h5md").string();
   MovingSystem system;
-  {
-    H5mdWriter writer(path, MovingSystem::count, radii, species, "v", false);
-    for (int frame = 0; frame < 3; ++frame) writer.write_frame(system.frame(frame, frame));
-  }
+  write_new_trajectory(path, system, 3);
   {
     const hdf5::File file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), "open " + path);
     ASSERT_GE(H5Ldelete(file.id(), "particles/all/position/time", H5P_DEFAULT), 0);
   }
-  {
-    H5mdWriter writer(path, MovingSystem::count, radii, species, "v", true);
-    ASSERT_TRUE(writer.set_aside_path().has_value());
-    EXPECT_TRUE(fs::exists(*writer.set_aside_path()));
-    writer.write_frame(system.frame(2, 2));
-  }
-  EXPECT_EQ(steps_of(path, "particles/all/position"), std::vector<std::int64_t>{2});
+  expect_set_aside_and_started_again(path, system);
   fs::remove_all(dir);
 }
 

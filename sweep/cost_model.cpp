@@ -124,7 +124,8 @@ double iterations_at(const Case& c, double tolerance) {
   const SolverCost& solver = row_of_kind(solver_costs, c);
   const double decades = std::log10(1e-4 / tolerance);
   const double size_decades = std::log10(std::max<double>(1, static_cast<double>(particle_count(c))) / 1000.0);
-  double iterations = (line.a + line.b * volume_fraction(c)) * (1 + solver.kappa * decades) + solver.growth * size_decades;
+  double iterations =
+      (line.a + line.b * volume_fraction(c)) * (1 + solver.kappa * decades) + solver.growth * size_decades;
   if (uses_ssor(c)) iterations *= solver.ssor_iterations;
   return std::clamp(iterations, 1.0, static_cast<double>(std::max(1, c.solver.max_iterations)));
 }

@@ -129,7 +129,8 @@ class TimeSeries {
     frames_ = dims[0];
     const hsize_t step_frames = hdf5::dataset_dims(step_.id())[0];
     const hsize_t time_frames = hdf5::dataset_dims(time_.id())[0];
-    if (step_frames != frames_ || time_frames != frames_) keep_whole_frames(std::min({frames_, step_frames, time_frames}));
+    if (step_frames != frames_ || time_frames != frames_)
+      keep_whole_frames(std::min({frames_, step_frames, time_frames}));
     if (frames_ > 0) last_step_ = read_steps().back();
   }
 

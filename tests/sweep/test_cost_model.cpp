@@ -106,8 +106,10 @@ TEST(CostModel, MidpointCostsAboutTwoEulerStepsAndInertialOnlyThePairForces) {
     EXPECT_GT(midpoint / euler, 1.7) << kind;
     EXPECT_LT(midpoint / euler, 2.1) << kind;
     EXPECT_EQ(cost_of(with(shear_case(kind), "run", "integrator", "inertial")).iterations_per_solve, 0) << kind;
-    EXPECT_NEAR(cost_of(with(with(shear_case(kind), "run", "integrator", "inertial"), "solver", "tolerance", 1e-8)).cpu_seconds,
-                inertial, 1e-12) << kind;  // no solve: the tolerance costs nothing
+    const Json tight_inertial =
+        with(with(shear_case(kind), "run", "integrator", "inertial"), "solver", "tolerance", 1e-8);
+    // No solve: the tolerance costs nothing.
+    EXPECT_NEAR(cost_of(tight_inertial).cpu_seconds, inertial, 1e-12) << kind;
     inertial_over_euler[kind] = inertial / euler;
   }
   // Spheres: no solve, so a fraction of the euler step (speed.py, same run: 0.194 / 0.751 ms = 0.26).

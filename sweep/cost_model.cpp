@@ -89,9 +89,6 @@ constexpr SpreadCost spread_costs[] = {
 constexpr std::int64_t typical_scene_steps = 5000;
 constexpr std::int64_t push_default_frames = 400;
 
-std::int64_t particle_count(const Case& c) {
-  return c.particles.count.value_or(static_cast<int>(c.particles.positions.size()));
-}
 
 // The case's phi, or the one its inline positions and box give: the memory estimate's.
 double volume_fraction(const Case& c) { return estimated_volume_fraction(c); }
@@ -123,7 +120,7 @@ double iterations_at(const Case& c, double tolerance) {
   const IterationLine& line = iteration_line(c);
   const SolverCost& solver = row_of_kind(solver_costs, c);
   const double decades = std::log10(1e-4 / tolerance);
-  const double size_decades = std::log10(std::max<double>(1, static_cast<double>(particle_count(c))) / 1000.0);
+  const double size_decades = std::log10(std::max<double>(1, static_cast<double>(c.particle_count())) / 1000.0);
   double iterations =
       (line.a + line.b * volume_fraction(c)) * (1 + solver.kappa * decades) + solver.growth * size_decades;
   if (uses_ssor(c)) iterations *= solver.ssor_iterations;
@@ -150,7 +147,7 @@ double largest_radius_ratio(const Case& c) {
   if (sizes.kind == SizeDistributionKind::bidisperse) return sizes.radii[1] / reference;
   if (sizes.kind != SizeDistributionKind::lognormal || sizes.sd <= 0) return 1;
   const double variance = std::log1p(std::pow(sizes.sd / sizes.mean, 2));
-  const double count = std::max<double>(2, static_cast<double>(particle_count(c)));
+  const double count = std::max<double>(2, static_cast<double>(c.particle_count()));
   const double z = normal_quantile(1 - std::numbers::ln2 / count);
   return sizes.mean * std::exp(-0.5 * variance + std::sqrt(variance) * z) / reference;
 }
@@ -168,7 +165,7 @@ double spread_factor(const Case& c) {
 
 // The per-particle cost's growth with N (caches) and with a spread of sizes.
 double size_factor(const Case& c) {
-  const double count = std::max<double>(1, static_cast<double>(particle_count(c)));
+  const double count = std::max<double>(1, static_cast<double>(c.particle_count()));
   return std::pow(count / 1000.0, row_of_kind(step_costs, c).size_exponent) * spread_factor(c);
 }
 
@@ -213,7 +210,7 @@ double setup_seconds(const Case& c, bool configuration_cached) {
   const double per_particle = configuration_cached || c.particles.from
                                   ? cached_us_per_particle
                                   : build_us_per_particle + build_us_per_particle_phi * volume_fraction(c);
-  return static_cast<double>(particle_count(c)) * per_particle * 1e-6;
+  return static_cast<double>(c.particle_count()) * per_particle * 1e-6;
 }
 
 }  // namespace
@@ -225,7 +222,7 @@ CaseCost estimate_case_cost(const Case& c, bool configuration_cached, int thread
   const Length length = run_length(c);
   cost.steps = std::max<std::int64_t>(0, length.steps);
   cost.length_known = length.known;
-  const std::int64_t count = particle_count(c);
+  const std::int64_t count = c.particle_count();
   double per_particle = 0;
   if (c.run.integrator == "inertial") {
     per_particle = inertial_step_microseconds(c);

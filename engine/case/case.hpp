@@ -133,6 +133,8 @@ struct Case {
   std::string case_id;
 
   bool is_bubble() const { return particles.kind == ParticleKind::bubble; }
+  // particles.count, or the number of inline positions when the case gives them.
+  std::int64_t particle_count() const { return particles.count.value_or(static_cast<int>(particles.positions.size())); }
 };
 
 // Fills in presets and defaults (physics.md 9, 13) and validates everything; throws CaseError naming

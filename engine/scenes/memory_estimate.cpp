@@ -76,9 +76,6 @@ double at_phi(const ByPhi& bytes, double phi) {
   return line(0.5, bytes.at_05, 0.6, bytes.at_06);
 }
 
-std::int64_t particle_count(const Case& c) {
-  return c.particles.count.value_or(static_cast<int>(c.particles.positions.size()));
-}
 
 bool writes_frames(const Case& c) { return c.output.trajectory_every > 0 || c.output.checkpoint_every > 0; }
 
@@ -142,12 +139,12 @@ double estimated_volume_fraction(const Case& c) {
   if (c.particles.phi > 0 || c.particles.box_lengths.size() != 3) return c.particles.phi;
   const auto& box = c.particles.box_lengths;
   const double sphere = 4.0 / 3.0 * std::numbers::pi * std::pow(c.particles.radius, 3);
-  return static_cast<double>(particle_count(c)) * sphere / (box[0] * box[1] * box[2]);
+  return static_cast<double>(c.particle_count()) * sphere / (box[0] * box[1] * box[2]);
 }
 
 std::int64_t estimated_memory_bytes(const Case& c, int threads) {
   threads = std::max(threads, 1);
-  const std::int64_t count = std::max<std::int64_t>(particle_count(c), 0);
+  const std::int64_t count = std::max<std::int64_t>(c.particle_count(), 0);
   const bool threaded = threads > 1 && count >= parallel_minimum_particles;
   const double per_particle = per_particle_margin * bytes_per_particle(c, threaded);
   return fixed_bytes + (writes_frames(c) ? frames_fixed_bytes : 0) + bytes_per_extra_thread * (threads - 1) +
@@ -178,7 +175,7 @@ std::string memory_refusal(const Case& c, int threads, std::optional<std::int64_
   if (!limit || needed <= *limit) return "";
   std::ostringstream text;
   text << "not enough memory: the case needs about " << format_bytes(needed) << " ("
-       << particle_count(c) << " particles, " << std::max(threads, 1) << (threads > 1 ? " threads), " : " thread), ")
+       << c.particle_count() << " particles, " << std::max(threads, 1) << (threads > 1 ? " threads), " : " thread), ")
        << (explicit_limit ? "more than the limit of " : "more than the available ") << format_bytes(*limit)
        << (explicit_limit ? " (--max-memory / FROTH_MAX_MEMORY)" : " (MemAvailable / cgroup memory.max)");
   return text.str();

@@ -90,9 +90,6 @@ constexpr std::int64_t typical_scene_steps = 5000;
 constexpr std::int64_t push_default_frames = 400;
 
 
-// The case's phi, or the one its inline positions and box give: the memory estimate's.
-double volume_fraction(const Case& c) { return estimated_volume_fraction(c); }
-
 std::string_view kind_name(const Case& c) { return c.is_bubble() ? "bubble" : "sphere"; }
 
 const IterationLine& iteration_line(const Case& c) {
@@ -122,7 +119,7 @@ double iterations_at(const Case& c, double tolerance) {
   const double decades = std::log10(1e-4 / tolerance);
   const double size_decades = std::log10(std::max<double>(1, static_cast<double>(c.particle_count())) / 1000.0);
   double iterations =
-      (line.a + line.b * volume_fraction(c)) * (1 + solver.kappa * decades) + solver.growth * size_decades;
+      (line.a + line.b * estimated_volume_fraction(c)) * (1 + solver.kappa * decades) + solver.growth * size_decades;
   if (uses_ssor(c)) iterations *= solver.ssor_iterations;
   return std::clamp(iterations, 1.0, static_cast<double>(std::max(1, c.solver.max_iterations)));
 }
@@ -159,7 +156,7 @@ double spread_factor(const Case& c) {
   const SpreadCost* cost = &spread_costs[0];
   for (const SpreadCost& line : spread_costs)
     if (line.kind == kind_name(c)) cost = &line;
-  const double phi = volume_fraction(c);
+  const double phi = estimated_volume_fraction(c);
   return 1 + cost->o0 + cost->o1 * phi + (cost->s0 + cost->s1 * phi) * (rho * rho * rho - 1);
 }
 
@@ -172,7 +169,7 @@ double size_factor(const Case& c) {
 // One euler step with `iterations` per solve, microseconds per particle.
 double euler_step_microseconds(const Case& c, double iterations) {
   const StepCost& cost = row_of_kind(step_costs, c);
-  const double phi = volume_fraction(c);
+  const double phi = estimated_volume_fraction(c);
   const double iteration_cost = uses_ssor(c) ? row_of_kind(solver_costs, c).ssor_iteration_cost : 1.0;
   return (cost.e0 + cost.e1 * phi + iterations * iteration_cost * (cost.i0 + cost.i1 * phi)) * size_factor(c);
 }
@@ -180,7 +177,7 @@ double euler_step_microseconds(const Case& c, double iterations) {
 // One inertial step, microseconds per particle: no solve, the pair forces straight from the velocities.
 double inertial_step_microseconds(const Case& c) {
   const IntegratorCost& cost = row_of_kind(integrator_costs, c);
-  return (cost.inertial0 + cost.inertial1 * volume_fraction(c)) * size_factor(c);
+  return (cost.inertial0 + cost.inertial1 * estimated_volume_fraction(c)) * size_factor(c);
 }
 
 struct Length {
@@ -209,7 +206,7 @@ double setup_seconds(const Case& c, bool configuration_cached) {
   if (c.scene != "shear" || !c.particles.positions.empty()) return 0;  // bodies placed by the scene or given
   const double per_particle = configuration_cached || c.particles.from
                                   ? cached_us_per_particle
-                                  : build_us_per_particle + build_us_per_particle_phi * volume_fraction(c);
+                                  : build_us_per_particle + build_us_per_particle_phi * estimated_volume_fraction(c);
   return static_cast<double>(c.particle_count()) * per_particle * 1e-6;
 }
 

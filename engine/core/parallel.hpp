@@ -13,16 +13,26 @@ namespace froth {
 
 inline constexpr int parallel_minimum_particles = 2048;
 
-// Whether a loop over `particles` items runs on several threads. Loops with a cheaper serial form
-// (the scatter product) take it whenever this is false; both forms give the same bits.
-inline bool runs_parallel(int particles) {
+// The most threads a parallel region may have, and the calling thread's index in its region (1 and 0
+// without OpenMP).
+inline int max_threads() {
 #ifdef _OPENMP
-  return particles >= parallel_minimum_particles && omp_get_max_threads() > 1;
+  return omp_get_max_threads();
 #else
-  (void)particles;
-  return false;
+  return 1;
 #endif
 }
+inline int thread_index() {
+#ifdef _OPENMP
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+
+// Whether a loop over `particles` items runs on several threads. Loops with a cheaper serial form
+// (the scatter product) take it whenever this is false; both forms give the same bits.
+inline bool runs_parallel(int particles) { return particles >= parallel_minimum_particles && max_threads() > 1; }
 
 // Calls work(chunk_index, begin, end) on the consecutive ranges of `chunk` items covering [0, count),
 // on several threads when runs_parallel(count). Fixed ranges: a result summed per chunk and then in

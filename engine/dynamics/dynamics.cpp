@@ -100,22 +100,6 @@ struct PairSeparation {
   double distance_squared;
 };
 
-// The calling thread's index and the most threads a parallel region may have (0 and 1 without OpenMP).
-int thread_index() {
-#ifdef _OPENMP
-  return omp_get_thread_num();
-#else
-  return 0;
-#endif
-}
-int max_threads() {
-#ifdef _OPENMP
-  return omp_get_max_threads();
-#else
-  return 1;
-#endif
-}
-
 // The pair loop works on chunks of this many listed pairs: a chunk's scratch stays in L1.
 constexpr std::size_t pair_chunk = 256;
 using ChunkSeparations = std::array<PairSeparation, pair_chunk>;

@@ -219,7 +219,7 @@ KEPT_LINES = {
 }
 
 
-def fit_growth(rows, kappa):
+def fit_growth(rows):
     """Per kind: iterations added per decade of N above 1000 (block Jacobi euler twins that differ only in
     particles.count), about the same number at every tolerance: a larger system's worst cluster is worse."""
     pairs = twins(rows, ["particles.count", "particles.box_lengths"], lambda a: a["N"] == 1000, lambda b: b["N"] > 1000)
@@ -366,9 +366,9 @@ class Model:
         return min(max(1.0, iterations), float(max_iterations))
 
     def euler_step(self, kind, phi, iterations, count, preconditioner):
-        e0, e1, i0, i1 = self.step[kind]
+        # An SSOR iteration costs iteration_cost block-Jacobi iterations.
         iteration_cost = self.ssor.get(kind, (1.0, 1.0, 0))[1] if preconditioner == "ssor" else 1.0
-        return (e0 + e1 * phi + iterations * iteration_cost * (i0 + i1 * phi)) * (count / 1000.0) ** self.epsilon[kind]
+        return per_particle_step(self.step, kind, phi, iterations * iteration_cost, count, self.epsilon)
 
     def cpu_seconds(self, row):
         """What the model predicts for a case before it runs (no measured quantity used)."""
@@ -500,10 +500,11 @@ def fit_model(fitted, measured, verbose, iteration_rows=(), keep_lines=False):
     """The model: its base (euler, block Jacobi) fitted to `fitted`, the integrators and SSOR to the twins
     and inertial runs among `measured`; with `verbose`, each part's fit and its in-sample error."""
     kappa = fit_kappa(fitted)
-    growth = fit_growth(fitted, kappa)
-    lines, steady_count = fit_iterations(list(fitted) + list(iteration_rows), kappa, growth)
+    growth = fit_growth(fitted)
     if keep_lines:
-        lines = {key: np.array(value) for key, value in KEPT_LINES.items()}
+        lines, steady_count = {key: np.array(value) for key, value in KEPT_LINES.items()}, 0
+    else:
+        lines, steady_count = fit_iterations(list(fitted) + list(iteration_rows), kappa, growth)
     epsilon, sizes = fit_epsilon(fitted)
     step = fit_step_cost(fitted, epsilon)
     setup, setup_cached, built, cached = fit_setup(fitted)
